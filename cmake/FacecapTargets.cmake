@@ -1,0 +1,40 @@
+# Helpers that give every layer the same shape: a static library facecap_<layer>, and tests
+# registered with CTest as <layer>/<name> (DESIGN.md, Layout).
+
+# Warnings and sanitizers apply to facecap's own targets only, never to dependencies.
+function(facecap_target_defaults target)
+  target_compile_options(${target} PRIVATE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wno-deprecated-enum-enum-conversion>)
+  if(FACECAP_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# facecap_library(<layer> SOURCES ... [DEPS ...])
+function(facecap_library layer)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  set(target facecap_${layer})
+  add_library(${target} STATIC ${ARG_SOURCES})
+  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${target} PUBLIC ${ARG_DEPS})
+  facecap_target_defaults(${target})
+endfunction()
+
+# facecap_test(<layer> <name> [DEPS ...]): builds <name>.cc into a GoogleTest program and
+# registers it as <layer>/<name>. Tests run from the build tree with FACECAP_SOURCE_DIR set, so
+# they can find the repository's data files.
+function(facecap_test layer name)
+  if(NOT FACECAP_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  set(target ${layer}_${name})
+  add_executable(${target} ${name}.cc)
+  target_link_libraries(${target} PRIVATE facecap_${layer} ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  facecap_target_defaults(${target})
+  add_test(NAME ${layer}/${name} COMMAND ${target})
+  set_tests_properties(${layer}/${name} PROPERTIES
+    ENVIRONMENT "FACECAP_SOURCE_DIR=${PROJECT_SOURCE_DIR};FACECAP_BINARY=$<TARGET_FILE:facecap>")
+endfunction()

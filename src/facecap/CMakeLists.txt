@@ -1,0 +1,5 @@
+# Layers, lowest first: a layer links only the ones listed before it (DESIGN.md, Layout).
+add_subdirectory(util)
+add_subdirectory(geometry)
+add_subdirectory(camera)
+add_subdirectory(app)

@@ -1,0 +1,10 @@
+facecap_library(app SOURCES run.cc rig_command.cc demo_command.cc
+                DEPS facecap_camera CLI11::CLI11)
+target_compile_definitions(facecap_app PRIVATE FACECAP_VERSION="${PROJECT_VERSION}")
+
+add_executable(facecap main.cc)
+target_link_libraries(facecap PRIVATE facecap_app)
+facecap_target_defaults(facecap)
+set_target_properties(facecap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+facecap_test(app cli_test)

@@ -1,0 +1,5 @@
+facecap_library(camera SOURCES camera.cc rig.cc rig_io.cc rig_summary.cc standard_rigs.cc
+                DEPS facecap_geometry ${OpenCV_LIBS})
+facecap_test(camera camera_test)
+facecap_test(camera rig_io_test)
+facecap_test(camera standard_rigs_test)
