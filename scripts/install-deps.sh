@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   clang-format
+  chromium
 )
 
 command -v node >/dev/null || packages+=(nodejs npm)
@@ -34,7 +35,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-# The web parts (three.js for the viewer, the Khronos glTF validator, playwright-core for the
+# The web parts (three.js and esbuild for the viewer, the Khronos glTF validator, playwright-core for the
 # browser test) come from npm, pinned by web/package-lock.json.
 web_dir="$(cd "$(dirname "$0")/.." && pwd)/web"
 if [ ! -f "$web_dir/node_modules/.package-lock.json" ] ||

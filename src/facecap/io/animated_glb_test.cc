@@ -7,37 +7,14 @@
 #include <cstdio>
 #include <cstring>
 
+#include "facecap/io/test_meshes.h"
 #include "facecap/util/error.h"
 
 namespace facecap {
 namespace {
 namespace fs = std::filesystem;
 
-// A unit cube (mm) with one morph target that lifts the top and one that widens it, animated
-// over 12 frames with the head turning.
-AnimatedMesh SmallAnimatedCube() {
-  AnimatedMesh mesh;
-  for (int i = 0; i < 8; ++i) {
-    const Eigen::Vector3d corner((i & 1) ? 10 : -10, (i & 2) ? 10 : -10, (i & 4) ? 10 : -10);
-    mesh.positions_mm.push_back(corner);
-    mesh.normals.push_back(corner.normalized());
-  }
-  mesh.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  MorphTarget lift{"lift", std::vector<Eigen::Vector3d>(8, Eigen::Vector3d::Zero())};
-  MorphTarget widen{"widen", std::vector<Eigen::Vector3d>(8, Eigen::Vector3d::Zero())};
-  for (int i = 0; i < 8; ++i) {
-    if (i & 2) lift.position_deltas_mm[i] = Eigen::Vector3d(0, 5, 0);
-    widen.position_deltas_mm[i] = Eigen::Vector3d(mesh.positions_mm[i].x() * 0.2, 0, 0);
-  }
-  mesh.targets = {lift, widen};
-  for (int f = 0; f < 12; ++f) {
-    mesh.weights.push_back({f / 11.0, -0.25 + 0.1 * f});
-    mesh.rig_from_face.push_back(
-        Rigid3::FromRotationVector(Eigen::Vector3d(0, 0.05 * f, 0), Eigen::Vector3d(f, 0, 800)));
-  }
-  return mesh;
-}
+using testing::SmallAnimatedCube;
 
 std::vector<float> ReadFloats(const tinygltf::Model& model, int accessor_index) {
   const tinygltf::Accessor& accessor = model.accessors.at(accessor_index);
@@ -85,15 +62,15 @@ TEST(AnimatedGlb, ReadsBackWithTinyGltf) {
     if (channel.target_path == "weights") {
       ASSERT_EQ(values.size(), 24u);
       EXPECT_FLOAT_EQ(values[2 * 5 + 0], 5 / 11.0f);
-      EXPECT_FLOAT_EQ(values[2 * 5 + 1], 0.25f);
+      EXPECT_FLOAT_EQ(values[2 * 5 + 1], static_cast<float>(-0.25 + 1.1 * 5 / 11.0));
     } else if (channel.target_path == "translation") {
       EXPECT_FLOAT_EQ(values[3 * 4 + 0], 0.004f);
       EXPECT_FLOAT_EQ(values[3 * 4 + 2], 0.8f);
     } else {
       ASSERT_EQ(channel.target_path, "rotation");
-      // Frame 6 turns 0.3 rad about y: quaternion (0, sin 0.15, 0, cos 0.15).
-      EXPECT_NEAR(values[4 * 6 + 1], std::sin(0.15), 1e-6);
-      EXPECT_NEAR(values[4 * 6 + 3], std::cos(0.15), 1e-6);
+      // Frame 11 turns 0.6 rad about y: quaternion (0, sin 0.3, 0, cos 0.3).
+      EXPECT_NEAR(values[4 * 11 + 1], std::sin(0.3), 1e-6);
+      EXPECT_NEAR(values[4 * 11 + 3], std::cos(0.3), 1e-6);
     }
   }
 }

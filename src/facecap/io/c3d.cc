@@ -146,7 +146,7 @@ class ParameterSectionWriter {
 // The residual word of a sample (the fourth float of each point).
 float ResidualWord(const MarkerSample& sample) {
   if (!sample.valid) return -1.0f;
-  if (sample.residual_mm <= 0) return 0.0f;  // Gap-filled (C3D: residual 0).
+  if (sample.status == MarkerStatus::kFilled) return 0.0f;  // C3D: residual 0 is gap-filled.
   const double steps = std::round(sample.residual_mm / std::abs(kPointScale));
   return static_cast<float>(std::clamp(steps, 1.0, 255.0));
 }
@@ -469,6 +469,7 @@ MarkerTrajectories ReadC3d(const std::filesystem::path& path) {
       if (sample.valid) {
         sample.position_mm = Eigen::Vector3d(values[0], values[1], values[2]) * to_mm;
         sample.residual_mm = (word & 0xff) * residual_unit;
+        if ((word & 0xff) == 0) sample.status = MarkerStatus::kFilled;
       }
     }
     trajectories.samples.push_back(std::move(row));

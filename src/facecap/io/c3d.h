@@ -7,7 +7,8 @@
 // RATE, DATA_START, FRAMES, UNITS, LABELS, DESCRIPTIONS), ANALOG (USED, RATE), TRIAL
 // (ACTUAL_START_FIELD, ACTUAL_END_FIELD) and MANUFACTURER groups, and floating-point 3-D data
 // (POINT:SCALE < 0) with Intel byte order. A missing marker has residual -1, a gap-filled one
-// residual 0 (the specification's meaning of 0), a measured one its residual in mm.
+// residual 0 (the specification's meaning of 0), a measured or recovered one its residual in mm
+// (at least one step of |POINT:SCALE|). Reading gives residual 0 back as kFilled.
 //
 // facecap reads: Intel, DEC and MIPS byte orders, floating-point and scaled-integer data, analog
 // samples skipped, LABELS continued in LABELS2.., units mm, cm or m converted to mm.

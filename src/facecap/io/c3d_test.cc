@@ -38,7 +38,11 @@ MarkerTrajectories RandomTrajectories(int frames, int markers, uint32_t seed) {
     for (MarkerSample& sample : row) {
       sample.valid = !missing(rng);
       sample.position_mm = Eigen::Vector3d(coordinate(rng), coordinate(rng), coordinate(rng));
-      sample.residual_mm = filled(rng) ? 0.0 : residual(rng);
+      if (filled(rng)) {
+        sample.status = MarkerStatus::kFilled;
+      } else {
+        sample.residual_mm = residual(rng);
+      }
     }
     trajectories.samples.push_back(row);
   }
@@ -62,9 +66,8 @@ TEST(C3d, WriteThenReadKeepsEveryValueAtFloatPrecision) {
       for (int k = 0; k < 3; ++k) {
         EXPECT_EQ(b.position_mm[k], static_cast<double>(static_cast<float>(a.position_mm[k])));
       }
-      if (a.residual_mm == 0) {
-        EXPECT_EQ(b.residual_mm, 0);  // Gap-filled keeps its meaning.
-      } else {
+      EXPECT_EQ(a.status, b.status);  // Gap-filled keeps its meaning.
+      if (a.status != MarkerStatus::kFilled) {
         EXPECT_NEAR(b.residual_mm, a.residual_mm, 0.0051);
         EXPECT_GT(b.residual_mm, 0);
       }

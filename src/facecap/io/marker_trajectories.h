@@ -10,12 +10,20 @@
 
 namespace facecap {
 
+// How a marker's position in a frame was obtained (markers.csv's `status`).
+enum class MarkerStatus {
+  kMeasured,   // Triangulated from detections.
+  kRecovered,  // Found by the knowledge-based recovery (paper section 4.3).
+  kFilled,     // Interpolated across a short gap, and flagged as such.
+};
+
 struct MarkerSample {
   Eigen::Vector3d position_mm = Eigen::Vector3d::Zero();
   // A marker not seen in a frame is missing, never invented (issue 8, gaps).
   bool valid = false;
   // Reconstruction residual in mm (C3D's residual word); 0 when not known.
   double residual_mm = 0;
+  MarkerStatus status = MarkerStatus::kMeasured;
 };
 
 struct MarkerTrajectories {
