@@ -1,4 +1,5 @@
-facecap_library(camera SOURCES camera.cc rig.cc rig_io.cc rig_summary.cc standard_rigs.cc
+facecap_library(camera SOURCES camera.cc epipolar.cc rig.cc rig_io.cc rig_summary.cc
+                standard_rigs.cc triangulation.cc
                 DEPS facecap_geometry ${OpenCV_LIBS})
 facecap_test(camera camera_test)
 facecap_test(camera rig_io_test)

@@ -1,0 +1,172 @@
+#include "facecap/recon/reconstruction.h"
+
+#include <algorithm>
+#include <bit>
+
+#include "facecap/util/error.h"
+
+namespace facecap {
+
+void ReconstructionOptions::Check() const {
+  correspondence.Check();
+  triangulation.Check();
+  if (!(pair_ambiguity_margin_px >= 0)) {
+    throw BadInput("reconstruction: pair_ambiguity_margin_px", "must be >= 0 px");
+  }
+}
+
+namespace {
+
+const ReconstructionOptions& Checked(const ReconstructionOptions& options) {
+  options.Check();
+  return options;
+}
+
+}  // namespace
+
+Reconstructor::Reconstructor(const Rig& rig, const ReconstructionOptions& options)
+    : options_(Checked(options)), search_(rig, options.correspondence) {
+  if (rig.size() > kMaxTriangulationViews) {
+    throw BadInput("rig", "reconstruction supports at most " +
+                              std::to_string(kMaxTriangulationViews) + " cameras");
+  }
+  depth_axis_ = DepthAxis::OfCamera(rig.cameras.front());
+}
+
+FrameReconstruction Reconstructor::Reconstruct(
+    std::span<const std::vector<Eigen::Vector2d>> pixels_per_camera) {
+  FrameReconstruction frame;
+  Reconstruct(pixels_per_camera, &frame);
+  return frame;
+}
+
+bool Reconstructor::AllFree(std::span<const int> members) const {
+  return std::all_of(members.begin(), members.end(),
+                     [&](int node) { return point_of_node_[node] < 0; });
+}
+
+void Reconstructor::EvaluateTuple(std::span<const int> members, ReconstructionCounts* counts) {
+  views_.clear();
+  for (const int node : members) {
+    views_.push_back(
+        {&rig().cameras[search_.View(node).camera], search_.Pixel(node), search_.Normalized(node)});
+  }
+  const TriangulatedPoint point = Triangulate(views_, options_.triangulation);
+  if (!point.ok()) {
+    counts->rejected_by_reprojection += point.status == TriangulationStatus::kReprojectionTooLarge;
+    return;
+  }
+  const double depth = depth_axis_.DepthOf(point.point_in_rig);
+  if (depth < options_.correspondence.depth_range.near_mm ||
+      depth > options_.correspondence.depth_range.far_mm) {
+    ++counts->rejected_by_depth;
+    return;
+  }
+  Candidate candidate;
+  candidate.cost = point.reprojection_rms_px;
+  candidate.position_in_rig = point.point_in_rig;
+  candidate.first_member = static_cast<int>(candidate_members_.size());
+  candidate.size = std::popcount(point.views_used);
+  candidate.retried = point.dropped_view >= 0;
+  for (size_t k = 0; k < members.size(); ++k) {
+    if ((point.views_used >> k) & 1) candidate_members_.push_back(members[k]);
+  }
+  candidates_by_size_[candidate.size].push_back(candidate);
+}
+
+bool Reconstructor::HasCloseCompetitor(const Candidate& candidate,
+                                       std::span<const Candidate> candidates) const {
+  const std::span<const int> members =
+      std::span<const int>(candidate_members_).subspan(candidate.first_member, candidate.size);
+  for (const Candidate& other : candidates) {
+    if (&other == &candidate || other.cost >= candidate.cost + options_.pair_ambiguity_margin_px) {
+      continue;
+    }
+    const std::span<const int> other_members =
+        std::span<const int>(candidate_members_).subspan(other.first_member, other.size);
+    // The same pair twice (once enumerated, once from a retry) is no competitor.
+    if (!AllFree(other_members) ||
+        std::equal(members.begin(), members.end(), other_members.begin(), other_members.end())) {
+      continue;
+    }
+    for (const int node : other_members) {
+      if (std::find(members.begin(), members.end(), node) != members.end()) return true;
+    }
+  }
+  return false;
+}
+
+void Reconstructor::Reconstruct(std::span<const std::vector<Eigen::Vector2d>> pixels_per_camera,
+                                FrameReconstruction* frame) {
+  search_.SetDetections(pixels_per_camera);
+  frame->points.clear();
+  frame->views.clear();
+  ReconstructionCounts& counts = frame->counts;
+  counts = {};
+  const int node_count = search_.node_count();
+  counts.detections = node_count;
+  counts.ambiguous_detections = search_.CountAmbiguousNodes();
+
+  search_.EnumerateTuples(&tuples_);
+  const int max_size = rig().size();
+  tuples_by_size_.resize(max_size + 1);
+  candidates_by_size_.resize(max_size + 1);
+  for (int size = 0; size <= max_size; ++size) {
+    tuples_by_size_[size].clear();
+    candidates_by_size_[size].clear();
+  }
+  for (size_t t = 0; t < tuples_.size(); ++t) {
+    tuples_by_size_[tuples_[t].size].push_back(static_cast<int>(t));
+  }
+  candidate_members_.clear();
+  point_of_node_.assign(node_count, -1);
+  size_of_node_.assign(node_count, 0);
+  decided_by_cost_.clear();
+
+  for (int size = max_size; size >= 2; --size) {
+    for (const int t : tuples_by_size_[size]) {
+      const std::span<const int> members = search_.TupleMembers(tuples_[t]);
+      if (AllFree(members)) EvaluateTuple(members, &counts);
+    }
+    std::vector<Candidate>& candidates = candidates_by_size_[size];
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+    for (const Candidate& candidate : candidates) {
+      const std::span<const int> members =
+          std::span<const int>(candidate_members_).subspan(candidate.first_member, candidate.size);
+      bool taken = false;
+      for (const int node : members) {
+        if (point_of_node_[node] < 0) continue;
+        taken = true;
+        // A cheaper tuple of the same size took this detection: the cost decided.
+        if (size_of_node_[node] == size) decided_by_cost_[point_of_node_[node]] = 1;
+      }
+      if (taken) continue;
+      if (size == 2 && HasCloseCompetitor(candidate, candidates)) {
+        ++counts.unresolved_pairs;
+        continue;
+      }
+      const int point_index = static_cast<int>(frame->points.size());
+      frame->points.push_back({candidate.position_in_rig, candidate.cost,
+                               static_cast<int>(frame->views.size()), candidate.size});
+      decided_by_cost_.push_back(0);
+      for (const int node : members) {
+        frame->views.push_back(search_.View(node));
+        point_of_node_[node] = point_index;
+        size_of_node_[node] = size;
+      }
+      counts.retried_without_worst_view += candidate.retried;
+    }
+  }
+
+  counts.points = static_cast<int>(frame->points.size());
+  counts.resolved_by_cost =
+      static_cast<int>(std::count(decided_by_cost_.begin(), decided_by_cost_.end(), 1));
+  for (int node = 0; node < node_count; ++node) {
+    if (point_of_node_[node] >= 0) continue;
+    ++counts.dropped_detections;
+    counts.single_view_detections += search_.Partners(node).empty();
+  }
+}
+
+}  // namespace facecap
