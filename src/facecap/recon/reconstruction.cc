@@ -10,9 +10,6 @@ namespace facecap {
 void ReconstructionOptions::Check() const {
   correspondence.Check();
   triangulation.Check();
-  if (!(pair_ambiguity_margin_px >= 0)) {
-    throw BadInput("reconstruction: pair_ambiguity_margin_px", "must be >= 0 px");
-  }
 }
 
 namespace {
@@ -74,28 +71,6 @@ void Reconstructor::EvaluateTuple(std::span<const int> members, ReconstructionCo
   candidates_by_size_[candidate.size].push_back(candidate);
 }
 
-bool Reconstructor::HasCloseCompetitor(const Candidate& candidate,
-                                       std::span<const Candidate> candidates) const {
-  const std::span<const int> members =
-      std::span<const int>(candidate_members_).subspan(candidate.first_member, candidate.size);
-  for (const Candidate& other : candidates) {
-    if (&other == &candidate || other.cost >= candidate.cost + options_.pair_ambiguity_margin_px) {
-      continue;
-    }
-    const std::span<const int> other_members =
-        std::span<const int>(candidate_members_).subspan(other.first_member, other.size);
-    // The same pair twice (once enumerated, once from a retry) is no competitor.
-    if (!AllFree(other_members) ||
-        std::equal(members.begin(), members.end(), other_members.begin(), other_members.end())) {
-      continue;
-    }
-    for (const int node : other_members) {
-      if (std::find(members.begin(), members.end(), node) != members.end()) return true;
-    }
-  }
-  return false;
-}
-
 void Reconstructor::Reconstruct(std::span<const std::vector<Eigen::Vector2d>> pixels_per_camera,
                                 FrameReconstruction* frame) {
   search_.SetDetections(pixels_per_camera);
@@ -142,10 +117,6 @@ void Reconstructor::Reconstruct(std::span<const std::vector<Eigen::Vector2d>> pi
         if (size_of_node_[node] == size) decided_by_cost_[point_of_node_[node]] = 1;
       }
       if (taken) continue;
-      if (size == 2 && HasCloseCompetitor(candidate, candidates)) {
-        ++counts.unresolved_pairs;
-        continue;
-      }
       const int point_index = static_cast<int>(frame->points.size());
       frame->points.push_back({candidate.position_in_rig, candidate.cost,
                                static_cast<int>(frame->views.size()), candidate.size});

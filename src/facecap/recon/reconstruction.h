@@ -10,10 +10,9 @@
 //     cost: a detection with several consistent partners goes to the cheapest tuple, which
 //     is where the true marker reprojects best);
 //  3. the same for the next smaller size, down to pairs: the paper's "unique pairs among what
-//     is left". Two views alone cannot tell apart two markers on one epipolar line, so a pair
-//     is accepted over a competing pair (one sharing a detection) only when its error is lower
-//     by pair_ambiguity_margin_px; otherwise neither is made (a missed point, which tracking
-//     recovers, is better than a wrong one);
+//     is left", a detection with several consistent partners again going to the cheapest
+//     pair. Two views alone cannot tell apart two markers on one epipolar line: when both
+//     pairings reproject within the noise, the cheaper may be the wrong one;
 //  4. detections in no accepted tuple are dropped (single-view detections among them).
 // A tuple whose retry left out one view competes with the tuples of its new size.
 
@@ -30,10 +29,6 @@ namespace facecap {
 struct ReconstructionOptions {
   CorrespondenceOptions correspondence;
   TriangulationOptions triangulation;
-  // See step 3 above: how much lower, in px RMS, a pair's reprojection error must be than any
-  // competing pair's to be accepted.
-  double pair_ambiguity_margin_px = 0.3;
-
   void Check() const;  // Throws facecap::Error (kBadInput) naming the bad field.
 };
 
@@ -53,8 +48,6 @@ struct ReconstructionCounts {
   // Accepted points that won over another tuple sharing one of their detections (the cost
   // decided between several consistent partners).
   int resolved_by_cost = 0;
-  // Competing pairs none of which was clearly best (see pair_ambiguity_margin_px): left out.
-  int unresolved_pairs = 0;
   // Accepted points that the retry without the worst view produced.
   int retried_without_worst_view = 0;
   // Tuples rejected (never accepted): reprojection error too large, or outside the depth range.
@@ -105,9 +98,6 @@ class Reconstructor {
   // Triangulates one tuple; files the result as a candidate of its (possibly reduced) size.
   void EvaluateTuple(std::span<const int> members, ReconstructionCounts* counts);
   bool AllFree(std::span<const int> members) const;
-  // Whether another free candidate of the same size shares a detection with `candidate` and
-  // reprojects less than pair_ambiguity_margin_px worse.
-  bool HasCloseCompetitor(const Candidate& candidate, std::span<const Candidate> candidates) const;
 
   ReconstructionOptions options_;
   CorrespondenceSearch search_;
