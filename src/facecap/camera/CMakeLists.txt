@@ -4,3 +4,5 @@ facecap_library(camera SOURCES camera.cc epipolar.cc rig.cc rig_io.cc rig_summar
 facecap_test(camera camera_test)
 facecap_test(camera rig_io_test)
 facecap_test(camera standard_rigs_test)
+facecap_test(camera epipolar_test)
+facecap_test(camera triangulation_test DEPS ${OpenCV_LIBS})
