@@ -2,13 +2,16 @@
 // playwright-core, opens viewer.html (and report.html when present) from a result folder on
 // disk and checks that they draw, that the timeline moves the face, and that the console stays
 // free of errors.
-//   node web/tests/browser_test.mjs RESULT_DIR
-// Prints one line per check and "N passed, N failed"; exits 1 on any failure.
+//   node web/tests/browser_test.mjs RESULT_DIR [viewer] [report]
+// checks the pages named (both when none is named). Prints one line per check and
+// "N passed, N failed"; exits 1 on any failure.
 import { chromium } from 'playwright-core';
 import { existsSync, writeFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 
 const dir = resolve(process.argv[2] || '.');
+const named = process.argv.slice(3);
+const pages = named.length ? named : ['viewer', 'report'];
 const executablePath = process.env.CHROMIUM || '/usr/bin/chromium';
 // FACECAP_SCREENSHOTS=DIR keeps the screenshots, for a person to look at.
 const keep = (name, png) => {
@@ -54,8 +57,8 @@ const browser = await chromium.launch({
 });
 try {
   const viewerPath = `${dir}/viewer.html`;
-  check('viewer.html exists', existsSync(viewerPath), viewerPath);
-  if (existsSync(viewerPath)) {
+  if (pages.includes('viewer')) check('viewer.html exists', existsSync(viewerPath), viewerPath);
+  if (pages.includes('viewer') && existsSync(viewerPath)) {
     const page = await browser.newPage({ viewport: { width: 900, height: 700 } });
     const errors = [];
     page.on('console', (message) => { if (message.type() === 'error') errors.push(message.text()); });
@@ -89,7 +92,8 @@ try {
   }
 
   const reportPath = `${dir}/report.html`;
-  if (existsSync(reportPath)) {
+  if (pages.includes('report')) check('report.html exists', existsSync(reportPath), reportPath);
+  if (pages.includes('report') && existsSync(reportPath)) {
     const page = await browser.newPage({ viewport: { width: 1100, height: 900 } });
     const errors = [];
     page.on('console', (message) => { if (message.type() === 'error') errors.push(message.text()); });
@@ -105,6 +109,7 @@ try {
     }
     check('every plot draws', count > 0 && blank === 0, `${blank} blank`);
     check('no console errors in the report', errors.length === 0, errors.slice(0, 3).join(' | '));
+    keep('report.png', await page.screenshot({ fullPage: true }));
     await page.close();
   }
 } finally {

@@ -13,12 +13,15 @@ add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
   COMMAND node ${web_dir}/tools/embed-assets.mjs ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
           kViewerHtml=${web_dir}/viewer/viewer.html kViewerScript=${viewer_bundle}
+          kReportHtml=${web_dir}/report/report.html kReportScript=${web_dir}/report/report.js
   DEPENDS ${web_dir}/tools/embed-assets.mjs ${web_dir}/viewer/viewer.html ${viewer_bundle}
+          ${web_dir}/report/report.html ${web_dir}/report/report.js
   COMMENT "Embedding the web pages"
   VERBATIM)
 
 facecap_library(io SOURCES csv.cc frame_source.cc frame_sink.cc take_reader.cc
-                marker_trajectories.cc c3d.cc trc.cc animated_glb.cc base64.cc viewer_page.cc
+                marker_trajectories.cc c3d.cc trc.cc animated_glb.cc base64.cc page_template.cc
+                viewer_page.cc report_page.cc
                 ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
                 DEPS facecap_camera facecap_util ${OpenCV_LIBS} TinyGLTF::TinyGLTF
                      nlohmann_json::nlohmann_json)
@@ -30,3 +33,4 @@ facecap_test(io trc_test)
 facecap_test(io animated_glb_test)
 facecap_test(io base64_test)
 facecap_test(io viewer_page_test)
+facecap_test(io report_page_test)

@@ -6,21 +6,13 @@
 #include <sstream>
 
 #include "facecap/io/base64.h"
+#include "facecap/io/page_template.h"
 #include "facecap/io/web_assets.h"
 #include "facecap/util/atomic_file.h"
 #include "facecap/util/error.h"
 
 namespace facecap {
 namespace {
-
-// Replaces the one occurrence of `placeholder` in `text`.
-std::string Fill(std::string text, const std::string& placeholder, std::string_view value) {
-  const size_t at = text.find(placeholder);
-  if (at == std::string::npos) {
-    throw Failure("viewer template", "has no " + placeholder + " placeholder");
-  }
-  return text.replace(at, placeholder.size(), value);
-}
 
 std::string ReadBinary(const std::filesystem::path& path) {
   std::ifstream stream(path, std::ios::binary);
@@ -82,16 +74,10 @@ void WriteViewerPage(const ViewerPageInput& input, const std::filesystem::path& 
                      {"positions", PackPositions(*input.markers)},
                      {"status", status}};
 
-  // "</" inside the data would end the <script> element early; JSON allows "<\/".
-  std::string data_text = data.dump();
-  for (size_t at = data_text.find("</"); at != std::string::npos; at = data_text.find("</", at)) {
-    data_text.replace(at, 2, "<\\/");
-  }
-  // The data goes in last, so that nothing in it is taken for a placeholder.
-  std::string page =
-      Fill(std::string(web_assets::kViewerHtml), "@SCRIPT@", web_assets::kViewerScript);
-  page = Fill(page, "@TITLE@", input.title);
-  page = Fill(page, "@DATA@", data_text);
+  const std::string data_text = JsonForScript(data);
+  const std::string page = FillPageTemplate(
+      web_assets::kViewerHtml,
+      {{"@SCRIPT@", web_assets::kViewerScript}, {"@TITLE@", input.title}, {"@DATA@", data_text}});
   WriteFileAtomically(path, [&](std::ostream& out) { out << page; });
 }
 

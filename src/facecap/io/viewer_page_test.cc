@@ -92,7 +92,7 @@ TEST(ViewerPage, DrawsAndAnimatesInHeadlessChromium) {
   ASSERT_NE(source_dir, nullptr);
   const std::string command = "node " +
                               (fs::path(source_dir) / "web/tests/browser_test.mjs").string() + " " +
-                              dir.string() + " 2>&1";
+                              dir.string() + " viewer 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   std::string output;
   char buffer[512];

@@ -9,5 +9,7 @@ namespace facecap::web_assets {
 
 extern const std::string_view kViewerHtml;    // web/viewer/viewer.html
 extern const std::string_view kViewerScript;  // web/viewer/viewer.js bundled with three.js
+extern const std::string_view kReportHtml;    // web/report/report.html
+extern const std::string_view kReportScript;  // web/report/report.js
 
 }  // namespace facecap::web_assets
