@@ -1,0 +1,10 @@
+facecap_library(detect SOURCES marker_detector.cc synthetic_markers.cc
+                DEPS facecap_util opencv_core opencv_imgproc)
+
+# The slow, clear reference the tests hold the fast detector against; not part of the library.
+if(FACECAP_BUILD_TESTS)
+  add_library(facecap_detect_reference STATIC reference_marker_detector.cc)
+  target_link_libraries(facecap_detect_reference PUBLIC facecap_detect Eigen3::Eigen)
+  facecap_target_defaults(facecap_detect_reference)
+endif()
+facecap_test(detect marker_detector_test DEPS facecap_detect_reference)

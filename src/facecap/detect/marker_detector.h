@@ -1,0 +1,152 @@
+#pragma once
+
+// Marker extraction (paper sections 3.1-3.2, NOTES.md): 3x3 Sobel -> bi-level threshold of the
+// gradient magnitude -> gap filling (3x3 closing) -> interior fill -> connected components ->
+// area bounds -> sub-pixel centroid -> grey-level check at the centroid -> sorted order.
+// And the search-window mode of the tracking stage (paper section 7): the same measurement
+// inside small windows around predicted positions, at a cost proportional to the windows' area.
+//
+// The pipeline is written by hand rather than composed from OpenCV calls (bench/detect_bench.cc
+// holds that composition as the baseline) because the fused row passes, the run-length labelling
+// and the per-window work are several times faster, and the window mode cannot be composed from
+// whole-image calls at all. OpenCV is used for cv::Mat and the colour conversion only.
+
+#include <cstdint>
+#include <memory>
+#include <opencv2/core/mat.hpp>
+#include <string>
+#include <vector>
+
+namespace facecap {
+
+enum class MarkerPolarity {
+  kBright,  // Markers brighter than the skin around them (the paper's retro-reflective dots).
+  kDark,    // Markers darker than the skin around them (ink dots).
+};
+
+enum class GradientThresholdMode {
+  // `gradient_threshold` as given. The default: every pixel's edge decision depends on its 3x3
+  // neighbourhood alone, so window mode reproduces the full-frame result exactly.
+  kFixed,
+  // From the magnitude histogram of the pixels examined: automatic_factor x the median
+  // magnitude (the median is the noise and shading level on a face image, where edges are a
+  // small minority of the pixels), clamped to [automatic_min_threshold, automatic_max_threshold].
+  kAutomatic,
+};
+
+struct MarkerDetectorOptions {
+  MarkerPolarity polarity = MarkerPolarity::kBright;
+
+  // Bi-level threshold on the gradient magnitude |gx| + |gy| of the 3x3 Sobel (0..2040). The L1
+  // magnitude, not sqrt(gx^2 + gy^2): it is exact in 16-bit integers (vectorises, no square
+  // root), it is what the OpenCV composition convertScaleAbs + add computes, and it differs from
+  // the true magnitude by at most a factor sqrt(2) that only moves where a ring's outer edge
+  // falls by a fraction of a pixel; the centroid does not depend on it (it is intensity-weighted
+  // over the grown region). A sharp step of contrast C gives 4C, a blurred one 2C-3C: 64 keeps
+  // markers of contrast >= ~25 grey levels and stays above the noise of sigma <= 3.
+  GradientThresholdMode threshold_mode = GradientThresholdMode::kFixed;
+  int gradient_threshold = 64;
+  double automatic_factor = 6.0;
+  int automatic_min_threshold = 24;
+  int automatic_max_threshold = 1020;
+
+  // Gap filling (NOTES.md 3.1-3.2): a 3x3 morphological closing of the edge image joins ring
+  // boundaries broken by one or two pixels before the interior fill.
+  bool close_gaps = true;
+
+  // Area bounds on the labelled region (edge ring plus filled interior, in pixels; the region is
+  // about one pixel wider all round than the marker's disc). Background regions enclosed by
+  // edges are filled only up to max_area_px, so that the face's own outline is never filled.
+  int min_area_px = 12;
+  int max_area_px = 1500;
+
+  // Sub-pixel centroid: intensity-weighted over the region grown by centroid_grow_px, after
+  // subtracting the local background: a plane a + b x + c y fitted to the ring of width
+  // background_ring_px around the grown region (pixels of other regions excluded), so that a
+  // shading gradient under the marker does not pull the centroid.
+  int centroid_grow_px = 1;
+  int background_ring_px = 2;
+
+  // Grey-level check at the centroid (paper 3.2), in the marker's direction: the bilinear grey
+  // at the centroid minus the fitted background there must be at least min_contrast; and the
+  // paper's absolute test: a bright marker's grey must be >= min_centre_grey, a dark marker's
+  // <= max_centre_grey.
+  double min_contrast = 12.0;
+  int min_centre_grey = 0;
+  int max_centre_grey = 255;
+
+  // Roundness = sqrt(lambda_min / lambda_max) of the intensity-weighted second moments: 1 for a
+  // disc, b/a for an ellipse (a disc seen slanted by acos(b/a)). 0.3 keeps discs up to ~72 deg.
+  double min_roundness = 0.3;
+
+  // At most this many candidates (regions within the area bounds) are measured per call, so that
+  // an image of pure noise takes bounded time; the result says when the cap was reached.
+  int max_candidates = 5000;
+
+  // Throws facecap::Error (kBadInput) naming the field when a value is out of range.
+  void Check() const;
+};
+
+struct MarkerDetection {
+  double x_px = 0;  // Sub-pixel centroid, image coordinates, pixel centres at integers.
+  double y_px = 0;
+  int area_px = 0;       // Pixel count of the labelled region (ring plus filled interior).
+  double roundness = 0;  // sqrt(lambda_min / lambda_max), in (0, 1].
+  double contrast = 0;   // Grey at the centroid minus local background, marker's direction.
+  bool touches_image_border = false;  // Cut by the image edge: the centroid is of the part seen.
+};
+
+// A search window of the tracking stage: a disc around a predicted position.
+struct SearchWindow {
+  double x_px = 0;
+  double y_px = 0;
+  double radius_px = 0;
+};
+
+struct MarkerDetectionResult {
+  // Every marker once, sorted by y then x (a stable order for a given image).
+  std::vector<MarkerDetection> detections;
+  // Window mode only, one entry per window: the indices into `detections` of the markers whose
+  // centroid lies within the window's disc, nearest to the window centre first. Empty: the window
+  // holds no marker. A marker inside two overlapping windows is listed by both, and appears once
+  // in `detections`.
+  std::vector<std::vector<int>> window_detections;
+
+  int components = 0;                  // Regions labelled (after the fill) in the pixels examined.
+  int candidates = 0;                  // Regions within the area bounds that were measured.
+  bool candidates_capped = false;      // More than max_candidates: the rest were not measured.
+  bool converted_from_colour = false;  // The input had 3 or 4 channels; detected on its grey.
+  int gradient_threshold = 0;          // The threshold used (differs from the option: automatic).
+  std::vector<std::string> warnings;   // Human-readable notes on the two flags above.
+};
+
+// Holds the scratch memory of the passes, so that repeated calls on images of the same size
+// allocate nothing. Not thread-safe: one detector per thread.
+class MarkerDetector {
+ public:
+  explicit MarkerDetector(MarkerDetectorOptions options = {});
+
+  const MarkerDetectorOptions& options() const { return options_; }
+
+  // Full frame. `image`: 8-bit, 1, 3 (BGR) or 4 (BGRA) channels. Throws facecap::Error
+  // (kBadInput) for an empty image or another pixel type.
+  MarkerDetectionResult Detect(const cv::Mat& image);
+
+  // Only inside `windows`. With the fixed threshold the detections are exactly the full-frame
+  // detections whose centroid lies inside a window (a region cut by a window's border is
+  // re-examined in a larger area until it is whole). Throws for a bad image or a window with a
+  // non-finite centre or a radius <= 0 (naming the window).
+  MarkerDetectionResult DetectInWindows(const cv::Mat& image,
+                                        const std::vector<SearchWindow>& windows);
+
+  struct Scratch;  // Defined in marker_detector.cc.
+  ~MarkerDetector();
+  MarkerDetector(MarkerDetector&&) noexcept;
+  MarkerDetector& operator=(MarkerDetector&&) noexcept;
+
+ private:
+  MarkerDetectorOptions options_;
+  std::unique_ptr<Scratch> scratch_;
+};
+
+}  // namespace facecap
