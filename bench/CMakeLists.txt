@@ -9,6 +9,7 @@ function(facecap_benchmark name)
 endfunction()
 
 facecap_benchmark(undistort_bench DEPS facecap_camera)
+facecap_benchmark(detect_bench DEPS facecap_detect_baseline facecap_io)
 
 get_property(benchmarks GLOBAL PROPERTY FACECAP_BENCHMARKS)
 add_custom_target(run_benchmarks DEPENDS ${benchmarks})

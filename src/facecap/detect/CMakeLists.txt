@@ -8,3 +8,7 @@ if(FACECAP_BUILD_TESTS)
   facecap_target_defaults(facecap_detect_reference)
 endif()
 facecap_test(detect marker_detector_test DEPS facecap_detect_reference)
+
+# The OpenCV baselines of the speed comparison (bench/detect_bench.cc, facecap bench detect).
+facecap_library(detect_baseline SOURCES opencv_baseline.cc detect_bench_scene.cc
+                DEPS facecap_detect opencv_imgproc opencv_features2d)

@@ -133,7 +133,7 @@ struct MarkerDetector::Scratch {
   std::vector<int> root_component;
   std::vector<Component> components;
 
-  std::vector<uint8_t> patch_label, patch_distance;
+  std::vector<uint8_t> mask_self, mask_other, mask_grown, mask_outer, mask_near_other, mask_tmp;
 };
 
 namespace {
@@ -495,87 +495,76 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
       std::max(component.bbox.x0 - margin, rect.x0), std::max(component.bbox.y0 - margin, rect.y0),
       std::min(component.bbox.x1 + margin, rect.x1), std::min(component.bbox.y1 + margin, rect.y1)};
   const int pw = patch.width(), ph = patch.height();
-  // Labels: 0 background, 1 this region, 2 an edge pixel of anything else.
-  s.patch_label.resize(static_cast<size_t>(pw) * ph);
-  s.patch_distance.resize(static_cast<size_t>(pw) * ph);
-  uint8_t* label = s.patch_label.data();
-  uint8_t* distance = s.patch_distance.data();
+  // Masks over the patch, each with a one-pixel frame of zeros (stride ps): the region, the
+  // closed edges of anything else, the region grown by `grow` and by `grow + ring` (dilations
+  // by the 3x3 square: chessboard distance), and the 3x3 neighbourhood of the other edges.
+  const int ps = pw + 2;
+  const size_t size = static_cast<size_t>(ps) * (ph + 2);
+  for (std::vector<uint8_t>* mask :
+       {&s.mask_self, &s.mask_other, &s.mask_grown, &s.mask_outer, &s.mask_near_other, &s.mask_tmp})
+    mask->assign(size, 0);
+  uint8_t* self = s.mask_self.data();
+  uint8_t* other = s.mask_other.data();
   const int rw = rect.width();
   for (int j = 0; j < ph; ++j) {
-    const uint8_t* closed =
-        s.closed.data() + static_cast<size_t>(patch.y0 + j - rect.y0) * rw + (patch.x0 - rect.x0);
-    uint8_t* out = label + static_cast<size_t>(j) * pw;
-    for (int i = 0; i < pw; ++i) out[i] = closed[i] ? 2 : 0;
+    std::memcpy(
+        other + static_cast<size_t>(j + 1) * ps + 1,
+        s.closed.data() + static_cast<size_t>(patch.y0 + j - rect.y0) * rw + (patch.x0 - rect.x0),
+        pw);
   }
   for (int y = component.bbox.y0; y < component.bbox.y1; ++y) {
     const int row = y - rect.y0;
     for (int k = s.filled_row_begin[row]; k < s.filled_row_begin[row + 1]; ++k) {
       if (s.run_component[k] != component_index) continue;
       const Run& run = s.filled_runs[k];
-      std::memset(label + static_cast<size_t>(y - patch.y0) * pw + (rect.x0 + run.x0 - patch.x0), 1,
-                  run.x1 - run.x0);
+      const size_t at =
+          static_cast<size_t>(y - patch.y0 + 1) * ps + (rect.x0 + run.x0 - patch.x0 + 1);
+      std::memset(self + at, 1, run.x1 - run.x0);
+      std::memset(other + at, 0, run.x1 - run.x0);
     }
   }
-
-  // Chessboard distance to the region: two raster passes over the 8-neighbours.
-  constexpr uint8_t kFar = 250;
-  for (int i = 0; i < pw * ph; ++i) distance[i] = label[i] == 1 ? 0 : kFar;
-  for (int j = 0; j < ph; ++j) {
-    for (int i = 0; i < pw; ++i) {
-      uint8_t& d = distance[j * pw + i];
-      if (d == 0) continue;
-      int best = d;
-      if (i > 0) best = std::min(best, distance[j * pw + i - 1] + 1);
-      if (j > 0) {
-        const uint8_t* up = distance + (j - 1) * pw;
-        best = std::min(best, up[i] + 1);
-        if (i > 0) best = std::min(best, up[i - 1] + 1);
-        if (i + 1 < pw) best = std::min(best, up[i + 1] + 1);
-      }
-      d = static_cast<uint8_t>(best);
+  auto dilate = [&](const uint8_t* source, uint8_t* target) {
+    uint8_t* column_or = s.or_row.data();
+    for (int j = 1; j <= ph; ++j) {
+      const uint8_t* r0 = source + static_cast<size_t>(j - 1) * ps;
+      const uint8_t* r1 = r0 + ps;
+      const uint8_t* r2 = r1 + ps;
+      for (int i = 0; i < ps; ++i) column_or[i] = r0[i] | r1[i] | r2[i];
+      uint8_t* out = target + static_cast<size_t>(j) * ps;
+      for (int i = 1; i <= pw; ++i) out[i] = column_or[i - 1] | column_or[i] | column_or[i + 1];
     }
+  };
+  EnsureRowBuffers(s, ps);
+  uint8_t* grown = s.mask_grown.data();
+  uint8_t* outer = s.mask_outer.data();
+  uint8_t* near_other = s.mask_near_other.data();
+  std::memcpy(grown, self, size);
+  for (int k = 0; k < grow; ++k) {
+    dilate(grown, s.mask_tmp.data());
+    std::swap(s.mask_grown, s.mask_tmp);
+    grown = s.mask_grown.data();
   }
-  for (int j = ph - 1; j >= 0; --j) {
-    for (int i = pw - 1; i >= 0; --i) {
-      uint8_t& d = distance[j * pw + i];
-      if (d == 0) continue;
-      int best = d;
-      if (i + 1 < pw) best = std::min(best, distance[j * pw + i + 1] + 1);
-      if (j + 1 < ph) {
-        const uint8_t* down = distance + (j + 1) * pw;
-        best = std::min(best, down[i] + 1);
-        if (i > 0) best = std::min(best, down[i - 1] + 1);
-        if (i + 1 < pw) best = std::min(best, down[i + 1] + 1);
-      }
-      d = static_cast<uint8_t>(best);
-    }
+  std::memcpy(outer, grown, size);
+  for (int k = 0; k < ring; ++k) {
+    dilate(outer, s.mask_tmp.data());
+    std::swap(s.mask_outer, s.mask_tmp);
+    outer = s.mask_outer.data();
   }
+  dilate(other, near_other);
 
   // Coordinates relative to the region's box centre keep the sums well conditioned.
   const double ox = 0.5 * (component.bbox.x0 + component.bbox.x1 - 1);
   const double oy = 0.5 * (component.bbox.y0 + component.bbox.y1 - 1);
 
-  // Background plane a + b u + c v, least squares over the ring.
+  // Background plane a + b u + c v, least squares over the ring: the pixels of the outer growth
+  // beyond the grown region, away from other edges.
   double n = 0, su = 0, sv = 0, suu = 0, suv = 0, svv = 0, si = 0, sui = 0, svi = 0;
   for (int j = 0; j < ph; ++j) {
     const uint8_t* pixels = grey.ptr<uint8_t>(patch.y0 + j) + patch.x0;
+    const size_t row = static_cast<size_t>(j + 1) * ps + 1;
     const double v = patch.y0 + j - oy;
     for (int i = 0; i < pw; ++i) {
-      const int d = distance[j * pw + i];
-      if (d <= grow || d > grow + ring || label[j * pw + i] != 0) continue;
-      bool next_to_other = false;
-      for (int dj = -1; dj <= 1 && !next_to_other; ++dj) {
-        const int jj = j + dj;
-        if (jj < 0 || jj >= ph) continue;
-        for (int di = -1; di <= 1; ++di) {
-          const int ii = i + di;
-          if (ii >= 0 && ii < pw && label[jj * pw + ii] == 2) {
-            next_to_other = true;
-            break;
-          }
-        }
-      }
-      if (next_to_other) continue;
+      if (!outer[row + i] || grown[row + i] || near_other[row + i]) continue;
       const double u = patch.x0 + i - ox, value = pixels[i];
       n += 1;
       su += u;
@@ -613,9 +602,10 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
   double m_sum = 0, mu = 0, mv = 0, muu = 0, muv = 0, mvv = 0;
   for (int j = 0; j < ph; ++j) {
     const uint8_t* pixels = grey.ptr<uint8_t>(patch.y0 + j) + patch.x0;
+    const size_t row = static_cast<size_t>(j + 1) * ps + 1;
     const double v = patch.y0 + j - oy;
     for (int i = 0; i < pw; ++i) {
-      if (distance[j * pw + i] > grow || label[j * pw + i] == 2) continue;
+      if (!grown[row + i] || other[row + i]) continue;
       const double u = patch.x0 + i - ox;
       const double weight = sign * (pixels[i] - (plane_a + plane_b * u + plane_c * v));
       w_sum += weight;
@@ -763,7 +753,7 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
     const int x1 = static_cast<int>(std::floor(std::min(window.x_px + window.radius_px, 1e6))) + 1;
     const int y0 = static_cast<int>(std::floor(std::max(window.y_px - window.radius_px, -1e6)));
     const int y1 = static_cast<int>(std::floor(std::min(window.y_px + window.radius_px, 1e6))) + 1;
-    first_rects[w] = {x0 - margin, y0 - margin, x1 + margin, y1 + margin};
+    first_rects[w] = {x0, y0, x1, y1};
   }
   if (options_.threshold_mode == GradientThresholdMode::kFixed) {
     result.gradient_threshold = options_.gradient_threshold;
@@ -783,10 +773,9 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
     const SearchWindow& window = windows[w];
     const double r2 = window.radius_px * window.radius_px;
     const PixelRect first = first_rects[w];
-    // The window's own square (without the margin): a region reaching into it may hold a centroid
-    // inside the disc.
-    const PixelRect square = {first.x0 + margin, first.y0 + margin, first.x1 - margin,
-                              first.y1 - margin};
+    // First the window's own square: a region with its centroid inside the disc reaches into it,
+    // and is whole in the square or cut by it (then the rect grows).
+    const PixelRect square = first;
     PixelRect wanted = first;
     PixelRect rect = Clip(wanted, width, height);
     if (rect.empty()) {
