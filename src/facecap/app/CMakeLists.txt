@@ -1,5 +1,7 @@
-facecap_library(app SOURCES run.cc rig_command.cc demo_command.cc
-                DEPS facecap_camera CLI11::CLI11)
+facecap_library(app SOURCES run.cc rig_command.cc demo_command.cc detect_command.cc
+                bench_command.cc
+                DEPS facecap_camera facecap_detect facecap_detect_baseline facecap_io CLI11::CLI11
+                     nlohmann_json::nlohmann_json)
 target_compile_definitions(facecap_app PRIVATE FACECAP_VERSION="${PROJECT_VERSION}")
 
 add_executable(facecap main.cc)
@@ -8,3 +10,4 @@ facecap_target_defaults(facecap)
 set_target_properties(facecap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 facecap_test(app cli_test)
+facecap_test(app detect_command_test)

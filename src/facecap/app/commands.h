@@ -10,5 +10,7 @@ namespace facecap::app {
 
 void AddRigCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
+void AddDetectCommand(CLI::App& app);
+void AddBenchCommand(CLI::App& app);
 
 }  // namespace facecap::app

@@ -19,6 +19,8 @@ int Run(int argc, const char* const* argv, std::ostream& err) {
 
   AddRigCommand(app);
   AddDemoCommand(app);
+  AddDetectCommand(app);
+  AddBenchCommand(app);
 
   try {
     app.parse(argc, argv);

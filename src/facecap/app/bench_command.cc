@@ -1,0 +1,132 @@
+// facecap bench: speed measurements printed as one JSON object, side by side with their
+// baselines in the same run. `facecap bench detect`: marker extraction (issue 5, item 5).
+
+#include <time.h>
+
+#include <algorithm>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
+
+#include "facecap/app/commands.h"
+#include "facecap/detect/detect_bench_scene.h"
+#include "facecap/detect/marker_detector.h"
+#include "facecap/detect/opencv_baseline.h"
+#include "facecap/io/take_reader.h"
+#include "facecap/util/error.h"
+
+namespace facecap::app {
+namespace {
+
+double ThreadCpuSeconds() {
+  timespec now;
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return now.tv_sec + 1e-9 * now.tv_nsec;
+}
+
+// Milliseconds of this thread's CPU time per image: the median of five batches of at least
+// `batch_s` each, cycling through the scene's images. CPU time rather than wall time because
+// the machine may be shared; everything runs on this one thread.
+template <typename Run>
+double MillisecondsPerImage(const DetectBenchScene& scene, double batch_s, Run run) {
+  for (size_t i = 0; i < scene.images.size(); ++i) run(i);  // Warm the buffers up.
+  std::vector<double> batches;
+  size_t i = 0;
+  for (int batch = 0; batch < 5; ++batch) {
+    const double start = ThreadCpuSeconds();
+    int calls = 0;
+    double elapsed = 0;
+    do {
+      run(i);
+      i = (i + 1) % scene.images.size();
+      ++calls;
+      elapsed = ThreadCpuSeconds() - start;
+    } while (elapsed < batch_s);
+    batches.push_back(1e3 * elapsed / calls);
+  }
+  std::sort(batches.begin(), batches.end());
+  return batches[2];
+}
+
+void MeasureScene(const DetectBenchScene& scene, const std::string& suffix, double batch_s,
+                  nlohmann::ordered_json& out) {
+  MarkerDetector detector;
+  const MarkerDetectorOptions& options = detector.options();
+  OpenCvComposedDetector baseline(options.gradient_threshold, options.min_area_px,
+                                  options.max_area_px);
+  OpenCvSimpleBlobDetector simple_blob(options.min_area_px, options.max_area_px);
+  size_t markers = 0, windows = 0;
+  for (size_t i = 0; i < scene.images.size(); ++i) {
+    markers += detector.Detect(scene.images[i]).detections.size();
+    windows += scene.windows[i].size();
+  }
+  const double ours = MillisecondsPerImage(
+      scene, batch_s, [&](size_t i) { return detector.Detect(scene.images[i]).detections.size(); });
+  const double window = MillisecondsPerImage(scene, batch_s, [&](size_t i) {
+    return detector.DetectInWindows(scene.images[i], scene.windows[i]).detections.size();
+  });
+  const double base = MillisecondsPerImage(
+      scene, batch_s, [&](size_t i) { return baseline.Detect(scene.images[i]); });
+  const double blob = MillisecondsPerImage(
+      scene, batch_s, [&](size_t i) { return simple_blob.Detect(scene.images[i]); });
+  out["ours_ms" + suffix] = ours;
+  out["window_ms" + suffix] = window;
+  out["baseline_ms" + suffix] = base;
+  out["simpleblob_ms" + suffix] = blob;
+  out["ours_over_baseline" + suffix] = ours / base;
+  out["window_over_baseline" + suffix] = window / base;
+  out["simpleblob_over_baseline" + suffix] = blob / base;
+  out["markers_per_image" + suffix] = static_cast<double>(markers) / scene.images.size();
+  out["windows_per_image" + suffix] = static_cast<double>(windows) / scene.images.size();
+  out["image_size" + suffix] =
+      std::to_string(scene.images[0].cols) + "x" + std::to_string(scene.images[0].rows);
+  out["source" + suffix] = scene.source;
+}
+
+}  // namespace
+
+void AddBenchCommand(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "Measure facecap's speed against baselines.");
+  bench->require_subcommand(1);
+
+  CLI::App* detect = bench->add_subcommand(
+      "detect",
+      "Marker extraction, single thread (OpenCV too): full frame and 60 search windows of "
+      "radius 12 px against the OpenCV composition of the same steps and SimpleBlobDetector, "
+      "on 640x480 and 1920x1080 images; prints one JSON object (times in ms per image).");
+  auto take = std::make_shared<std::string>();
+  auto batch_s = std::make_shared<double>(0.2);
+  detect->add_option("--take", *take,
+                     "a take folder: its camera 0 frames replace the synthetic 640x480 images");
+  detect->add_option("--batch-seconds", *batch_s, "CPU seconds per timing batch (5 batches)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  detect->callback([take, batch_s] {
+    cv::setNumThreads(1);
+    constexpr int kMarkers = 60;
+    constexpr double kWindowRadiusPx = 12;
+    nlohmann::ordered_json out;
+    out["threads"] = 1;
+    out["timing"] = "thread CPU time per image, median of 5 batches";
+    DetectBenchScene vga;
+    if (!take->empty()) {
+      TakeReader reader(*take);
+      std::vector<cv::Mat> frames;
+      const int count = std::min(reader.frame_count(), 8);
+      const int step = std::max(1, reader.frame_count() / std::max(count, 1));
+      for (int f = 0; f < count; ++f) frames.push_back(reader.source(0).Read(f * step));
+      if (frames.empty())
+        throw BadInput(*take, "the take has no frames", "simulate or record a take first");
+      vga = MakeBenchSceneFromFrames(*take + " (camera 0)", std::move(frames), kWindowRadiusPx,
+                                     kMarkers);
+    } else {
+      vga = MakeSyntheticBenchScene(640, 480, kMarkers, 4, kWindowRadiusPx);
+    }
+    MeasureScene(vga, "", *batch_s, out);
+    MeasureScene(MakeSyntheticBenchScene(1920, 1080, kMarkers, 4, kWindowRadiusPx), "_1080p",
+                 *batch_s, out);
+    std::cout << out.dump(2) << std::endl;
+  });
+}
+
+}  // namespace facecap::app

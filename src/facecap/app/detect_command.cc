@@ -1,0 +1,206 @@
+// facecap detect TAKE --out detections.csv: marker extraction (paper 3.1-3.2) in every image of
+// a take, for users setting up or debugging a rig. Detector parameters by flags, or by a config
+// file (--config): a JSON object, or TOML/INI lines (CLI11's reader), of the long flag names.
+
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "facecap/app/commands.h"
+#include "facecap/detect/marker_detector.h"
+#include "facecap/io/csv.h"
+#include "facecap/io/take_reader.h"
+#include "facecap/util/error.h"
+#include "facecap/util/progress.h"
+
+namespace facecap::app {
+namespace {
+
+// Reads a config file of option values: a flat JSON object {"gradient-threshold": 48,
+// "polarity": "dark"} when it starts with '{', else CLI11's own TOML/INI lines.
+std::vector<std::pair<std::string, std::string>> ReadConfigFile(const std::string& path) {
+  std::ifstream input(path);
+  if (!input)
+    throw BadInput(path, "cannot read the config file", "check the path given to --config");
+  std::stringstream text;
+  text << input.rdbuf();
+  const std::string content = text.str();
+  std::vector<std::pair<std::string, std::string>> values;
+  const size_t first = content.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos || content[first] != '{') {
+    std::istringstream toml(content);
+    for (const CLI::ConfigItem& item : CLI::ConfigTOML().from_config(toml))
+      values.push_back({item.name, item.inputs.empty() ? "" : item.inputs.front()});
+    return values;
+  }
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(content);
+  } catch (const nlohmann::json::exception& error) {
+    throw BadInput(path, std::string("not valid JSON: ") + error.what(),
+                   "write one JSON object of option names to values");
+  }
+  if (!json.is_object())
+    throw BadInput(path, "the JSON is not an object",
+                   "write one JSON object of option names to values");
+  for (const auto& [key, value] : json.items()) {
+    if (value.is_string()) {
+      values.push_back({key, value.get<std::string>()});
+    } else if (value.is_boolean()) {
+      values.push_back({key, value.get<bool>() ? "true" : "false"});
+    } else if (value.is_number()) {
+      values.push_back({key, value.dump()});
+    } else {
+      throw BadInput(path + ": key '" + key + "'", "value must be a string, number or boolean");
+    }
+  }
+  return values;
+}
+
+// Sets each option named in the config file that the command line did not give: flags win.
+void ApplyConfigFile(CLI::App& command, const std::string& path) {
+  for (const auto& [name, value] : ReadConfigFile(path)) {
+    CLI::Option* option = nullptr;
+    try {
+      option = command.get_option("--" + name);
+    } catch (const CLI::OptionNotFound&) {
+      throw BadInput(path + ": key '" + name + "'", "no such option of facecap detect",
+                     "use the long flag names of facecap detect --help, without the dashes");
+    }
+    if (option->count() > 0 || name == "config") continue;
+    try {
+      option->add_result(value);
+      option->run_callback();
+    } catch (const CLI::Error& error) {
+      throw BadInput(path + ": key '" + name + "'", error.what());
+    }
+  }
+}
+
+struct DetectCommandOptions {
+  std::string take;
+  std::string out = "detections.csv";
+  int frames = 0;  // 0: all.
+  std::string polarity = "bright";
+  std::string threshold_mode = "fixed";
+  bool no_close = false;
+  std::string config;
+  MarkerDetectorOptions detector;
+};
+
+void RunDetect(DetectCommandOptions& options) {
+  MarkerDetectorOptions& detector_options = options.detector;
+  detector_options.polarity =
+      options.polarity == "dark" ? MarkerPolarity::kDark : MarkerPolarity::kBright;
+  detector_options.threshold_mode = options.threshold_mode == "automatic"
+                                        ? GradientThresholdMode::kAutomatic
+                                        : GradientThresholdMode::kFixed;
+  detector_options.close_gaps = !options.no_close;
+  detector_options.Check();
+  MarkerDetector detector(detector_options);
+
+  TakeReader reader(options.take);
+  for (const std::string& note : reader.notes()) std::cerr << "facecap detect: " << note << '\n';
+  const int frames =
+      options.frames > 0 ? std::min(options.frames, reader.frame_count()) : reader.frame_count();
+  CsvWriter csv(options.out, {"frame", "camera", "x_px", "y_px", "area_px", "roundness"});
+  ProgressBar progress("detect", frames, "frames");
+  int64_t detections = 0, capped_images = 0;
+  std::map<std::string, int> warnings;
+  for (int frame = 0; frame < frames; ++frame) {
+    const std::vector<cv::Mat> images = reader.ReadFrameSet(frame);
+    for (int camera = 0; camera < static_cast<int>(images.size()); ++camera) {
+      const MarkerDetectionResult result = detector.Detect(images[camera]);
+      for (const MarkerDetection& d : result.detections)
+        csv.AddRow({frame, camera, d.x_px, d.y_px, d.area_px, d.roundness});
+      detections += static_cast<int64_t>(result.detections.size());
+      if (result.candidates_capped) ++capped_images;
+      for (const std::string& warning : result.warnings) ++warnings[warning];
+    }
+    progress.Update(frame + 1);
+  }
+  progress.Finish();
+  csv.Close();
+  const int images = frames * reader.camera_count();
+  std::cout << "facecap detect: " << detections << " markers in " << images << " images (" << frames
+            << " frames x " << reader.camera_count() << " cameras), "
+            << (images > 0 ? static_cast<double>(detections) / images : 0.0)
+            << " per image; written to " << options.out << '\n';
+  if (capped_images > 0)
+    std::cout << "facecap detect: " << capped_images
+              << " images hit the candidate cap (--max-candidates)\n";
+}
+
+}  // namespace
+
+void AddDetectCommand(CLI::App& app) {
+  auto options = std::make_shared<DetectCommandOptions>();
+  CLI::App* detect =
+      app.add_subcommand("detect",
+                         "Detect the markers in every image of a take (paper 3.1-3.2) and write "
+                         "frame,camera,x_px,y_px,area_px,roundness to a CSV file.");
+  detect->add_option("--config", options->config,
+                     "file of detector options: a JSON object or TOML lines of the long flag "
+                     "names, e.g. {\"gradient-threshold\": 48, \"polarity\": \"dark\"}; "
+                     "flags given too win");
+  MarkerDetectorOptions& d = options->detector;
+  detect
+      ->add_option("TAKE", options->take,
+                   "take folder (rig.yaml and one video or folder per camera)")
+      ->required();
+  detect->add_option("--out", options->out, "CSV file to write")->capture_default_str();
+  detect->add_option("--frames", options->frames, "detect in the first N frames only (0: all)")
+      ->capture_default_str();
+  detect->add_option("--polarity", options->polarity, "markers brighter or darker than the skin")
+      ->check(CLI::IsMember({"bright", "dark"}))
+      ->capture_default_str();
+  detect
+      ->add_option("--threshold-mode", options->threshold_mode,
+                   "gradient threshold: fixed (--gradient-threshold) or automatic (from the "
+                   "magnitude histogram)")
+      ->check(CLI::IsMember({"fixed", "automatic"}))
+      ->capture_default_str();
+  detect
+      ->add_option("--gradient-threshold", d.gradient_threshold,
+                   "threshold on |gx|+|gy| of the 3x3 Sobel (0..2040)")
+      ->capture_default_str();
+  detect
+      ->add_option("--automatic-factor", d.automatic_factor,
+                   "automatic threshold = factor x median gradient magnitude")
+      ->capture_default_str();
+  detect->add_flag("--no-close", options->no_close, "no 3x3 closing (gap filling) of the edges");
+  detect->add_option("--min-area", d.min_area_px, "smallest region, pixels")->capture_default_str();
+  detect->add_option("--max-area", d.max_area_px, "largest region, pixels")->capture_default_str();
+  detect->add_option("--grow", d.centroid_grow_px, "centroid region grown by this many pixels")
+      ->capture_default_str();
+  detect->add_option("--ring", d.background_ring_px, "width of the background ring, pixels")
+      ->capture_default_str();
+  detect
+      ->add_option("--min-contrast", d.min_contrast,
+                   "grey at the centroid minus the background, at least")
+      ->capture_default_str();
+  detect
+      ->add_option("--min-centre-grey", d.min_centre_grey,
+                   "bright markers: grey at the centroid at least")
+      ->capture_default_str();
+  detect
+      ->add_option("--max-centre-grey", d.max_centre_grey,
+                   "dark markers: grey at the centroid at most")
+      ->capture_default_str();
+  detect
+      ->add_option("--min-roundness", d.min_roundness,
+                   "minor/major axis ratio of the weighted second moments, at least")
+      ->capture_default_str();
+  detect
+      ->add_option("--max-candidates", d.max_candidates,
+                   "regions measured per image at most (bounds the time on noise)")
+      ->capture_default_str();
+  detect->callback([options, detect] {
+    if (!options->config.empty()) ApplyConfigFile(*detect, options->config);
+    RunDetect(*options);
+  });
+}
+
+}  // namespace facecap::app
