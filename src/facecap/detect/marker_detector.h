@@ -6,10 +6,11 @@
 // And the search-window mode of the tracking stage (paper section 7): the same measurement
 // inside small windows around predicted positions, at a cost proportional to the windows' area.
 //
-// The pipeline is written by hand rather than composed from OpenCV calls (bench/detect_bench.cc
-// holds that composition as the baseline) because the fused row passes, the run-length labelling
-// and the per-window work are several times faster, and the window mode cannot be composed from
-// whole-image calls at all. OpenCV is used for cv::Mat and the colour conversion only.
+// The pipeline is written by hand rather than composed from OpenCV calls (opencv_baseline.h holds
+// that composition, the baseline of bench/detect_bench.cc) because the fused row passes, the
+// run-length labelling and the per-window work are several times faster, and the window mode cannot
+// be composed from whole-image calls at all. OpenCV is used for cv::Mat and the colour conversion
+// only.
 
 #include <cstdint>
 #include <memory>
