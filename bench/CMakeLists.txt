@@ -10,6 +10,7 @@ endfunction()
 
 facecap_benchmark(undistort_bench DEPS facecap_camera)
 facecap_benchmark(recon_bench DEPS facecap_recon_testing ${OpenCV_LIBS})
+facecap_benchmark(detect_bench DEPS facecap_detect_baseline facecap_io)
 
 get_property(benchmarks GLOBAL PROPERTY FACECAP_BENCHMARKS)
 add_custom_target(run_benchmarks DEPENDS ${benchmarks})

@@ -2,6 +2,7 @@
 add_subdirectory(util)
 add_subdirectory(geometry)
 add_subdirectory(camera)
+add_subdirectory(detect)
 add_subdirectory(io)
 add_subdirectory(render)
 add_subdirectory(recon)
