@@ -1,3 +1,8 @@
-facecap_library(geometry SOURCES rotation.cc rigid3.cc DEPS facecap_util Eigen3::Eigen)
+facecap_library(geometry
+  SOURCES rotation.cc rigid3.cc horn_alignment.cc statistic_alignment.cc congruent_triangles.cc
+  DEPS facecap_util Eigen3::Eigen)
 facecap_test(geometry rotation_test DEPS ${OpenCV_LIBS})
 facecap_test(geometry rigid3_test)
+facecap_test(geometry horn_alignment_test)
+facecap_test(geometry statistic_alignment_test)
+facecap_test(geometry congruent_triangles_test)
