@@ -9,6 +9,7 @@ function(facecap_benchmark name)
 endfunction()
 
 facecap_benchmark(undistort_bench DEPS facecap_camera)
+facecap_benchmark(solver_bench DEPS facecap_face facecap_geometry Ceres::ceres)
 
 get_property(benchmarks GLOBAL PROPERTY FACECAP_BENCHMARKS)
 add_custom_target(run_benchmarks DEPENDS ${benchmarks})

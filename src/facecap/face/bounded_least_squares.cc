@@ -57,8 +57,8 @@ BoundedLeastSquares::BoundedLeastSquares(Eigen::MatrixXd design, Eigen::VectorXd
   }
   if (!design_.allFinite()) throw BadInput(where, "the design matrix has a non-finite entry");
   normal_ = design_.transpose() * design_;
-  const Eigen::LLT<Eigen::MatrixXd> factor(normal_);
-  if (factor.info() != Eigen::Success || factor.rcond() < kMinReciprocalCondition) {
+  normal_factor_.compute(normal_);
+  if (normal_factor_.info() != Eigen::Success || normal_factor_.rcond() < kMinReciprocalCondition) {
     throw BadInput(where, "the design matrix does not have full column rank",
                    "every unknown must move some row independently of the others");
   }
@@ -112,10 +112,29 @@ BoundedLeastSquaresSummary BoundedLeastSquares::Solve(const Eigen::VectorXd& tar
   const Eigen::MatrixXd& h = *normal;
 
   BoundedLeastSquaresSummary summary;
+  // Down-weighted rows can take away column rank; the minimiser is then not unique (the box
+  // still bounds it), and the unknowns it leaves free are not determined by the data.
+  Eigen::LLT<Eigen::MatrixXd> weighted_factor;
+  if (normal != &normal_) {
+    weighted_factor.compute(h);
+    if (weighted_factor.info() != Eigen::Success ||
+        weighted_factor.rcond() < kMinReciprocalCondition) {
+      summary.status = BoundedLeastSquaresStatus::kRankDeficient;
+      summary.message = "the rows left do not determine every unknown";
+      summary.solution = Eigen::VectorXd::Zero(n).cwiseMax(lower_).cwiseMin(upper_);
+      return summary;
+    }
+  }
+  // Without a warm start, the unconstrained optimum clamped to the box: its clamped components
+  // are usually the final active set, which saves most of the steps from the origin.
+  Eigen::VectorXd start;
+  if (warm_start.empty()) {
+    start = normal == &normal_ ? normal_factor_.solve(c) : weighted_factor.solve(c);
+  }
   Eigen::VectorXd x(n);
   std::vector<Bound> state(n);
   for (int i = 0; i < n; ++i) {
-    x(i) = std::clamp(warm_start.empty() ? 0.0 : warm_start[i], lower_(i), upper_(i));
+    x(i) = std::clamp(warm_start.empty() ? start(i) : warm_start[i], lower_(i), upper_(i));
     state[i] = x(i) == lower_(i) ? Bound::kLower : x(i) == upper_(i) ? Bound::kUpper : Bound::kFree;
   }
 

@@ -10,6 +10,7 @@
 // is iterative, costs far more per solve (bench/solver_bench.cc), and with active bounds stops
 // short of the optimum (its projected step, ceres-solver issue #187; see the tests).
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <span>
 #include <string>
@@ -58,7 +59,8 @@ class BoundedLeastSquares {
   // component whose multiplier has the wrong sign, until none has. Exact at termination.
   // `row_weights` (empty: all 1; else one >= 0 per row, 0 drops a row) weight the rows;
   // `warm_start` (empty or size n) seeds the active set with its components at a bound, which
-  // usually makes a frame's solve one factorisation when the previous frame's active set holds.
+  // usually makes a frame's solve one factorisation when the previous frame's active set holds;
+  // without it the search starts from the unconstrained optimum clamped to the box.
   // Throws facecap::Error (kBadInput) when sizes disagree.
   BoundedLeastSquaresSummary Solve(const Eigen::VectorXd& target,
                                    std::span<const double> row_weights = {},
@@ -75,7 +77,8 @@ class BoundedLeastSquares {
   Eigen::VectorXd lower_;
   Eigen::VectorXd upper_;
   BoundedLeastSquaresOptions options_;
-  Eigen::MatrixXd normal_;  // A^T A.
+  Eigen::MatrixXd normal_;                     // A^T A.
+  Eigen::LLT<Eigen::MatrixXd> normal_factor_;  // Its Cholesky factor, for the cold start.
 };
 
 }  // namespace facecap

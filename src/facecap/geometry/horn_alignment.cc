@@ -6,9 +6,11 @@
 namespace facecap {
 namespace {
 
-// Relative size below which the second principal moment counts as zero: points within 1e-6 of
-// the set's extent from a line are collinear for any practical purpose.
-constexpr double kCollinearMomentRatio = 1e-12;
+// Collinear (or coincident) sets leave the rotation about their line free: the two largest
+// eigenvalues of N coincide. Without noise they are s1 + s2 + s3 and s1 - s2 - s3 for the
+// principal moments s1 >= s2 >= s3, a gap of 2 (s2 + s3); a gap below this fraction of the
+// moments' scale counts as none (points within ~1e-5 of the extent from a line).
+constexpr double kMinRelativeEigenvalueGap = 1e-9;
 
 // Horn's 4x4 symmetric matrix for the cross-covariance k = sum (p - m_p)(q - m_q)^T, whose
 // largest eigenvector is the unit quaternion (w, x, y, z) of the optimal rotation (Horn 1987,
@@ -71,30 +73,23 @@ HornAlignment AlignHorn(std::span<const Eigen::Vector3d> points_p,
   centroid_q /= weight_sum;
 
   Eigen::Matrix3d cross = Eigen::Matrix3d::Zero();  // k of NOTES.md 4.2.
-  Eigen::Matrix3d scatter_p = Eigen::Matrix3d::Zero();
-  Eigen::Matrix3d scatter_q = Eigen::Matrix3d::Zero();
+  double moment_p = 0.0, moment_q = 0.0;            // Traces of the two scatter matrices.
   for (size_t n = 0; n < points_p.size(); ++n) {
     const double w = weight(n);
     if (w == 0.0) continue;
     const Eigen::Vector3d p = points_p[n] - centroid_p;
     const Eigen::Vector3d q = points_q[n] - centroid_q;
-    cross += w * p * q.transpose();
-    scatter_p += w * p * p.transpose();
-    scatter_q += w * q * q.transpose();
-  }
-
-  // Collinear sets leave the rotation about their line undetermined: the two largest
-  // eigenvalues of N coincide. The moments of 3x3 scatters say so scale-free.
-  for (const Eigen::Matrix3d* scatter : {&scatter_p, &scatter_q}) {
-    const Eigen::Vector3d moments =
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(*scatter, Eigen::EigenvaluesOnly)
-            .eigenvalues();  // Ascending.
-    if (!(moments(1) > kCollinearMomentRatio * moments(2))) {
-      return Fail(AlignmentStatus::kDegenerate, "points are collinear or coincident");
-    }
+    cross.noalias() += (w * p) * q.transpose();
+    moment_p += w * p.squaredNorm();
+    moment_q += w * q.squaredNorm();
   }
 
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> solver(HornMatrix(cross));
+  const Eigen::Vector4d& eigenvalues = solver.eigenvalues();  // Ascending.
+  if (!(eigenvalues(3) - eigenvalues(2) >
+        kMinRelativeEigenvalueGap * std::sqrt(moment_p * moment_q))) {
+    return Fail(AlignmentStatus::kDegenerate, "points are collinear or coincident");
+  }
   const Eigen::Vector4d q = solver.eigenvectors().col(3);  // Largest eigenvalue last.
   const Eigen::Quaterniond rotation(q(0), q(1), q(2), q(3));
 
