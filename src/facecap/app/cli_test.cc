@@ -87,5 +87,24 @@ TEST(Cli, AMissingRigFileIsBadInput) {
   EXPECT_NE(result.output.find("no such rig file"), std::string::npos) << result.output;
 }
 
+TEST(Cli, FaceInfoPrintsGroupsAndConditionNumber) {
+  const Result result = RunFacecap("face info");
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("eye_left: 4"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("mouth: 6"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("condition number"), std::string::npos) << result.output;
+}
+
+TEST(Cli, FaceExportWritesAnObjAndRejectsUnknownExpressions) {
+  const fs::path path = TestDir() / "smile.obj";
+  const Result result = RunFacecap("face export --expression happiness --out " + path.string());
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_TRUE(fs::exists(path));
+  const Result bad = RunFacecap("face export --expression grin --out " + path.string() + "x");
+  EXPECT_EQ(bad.exit_code, 3) << bad.output;
+  EXPECT_NE(bad.output.find("grin"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(path.string() + "x"));
+}
+
 }  // namespace
 }  // namespace facecap

@@ -8,11 +8,6 @@
 
 namespace facecap {
 
-double LidMarginAngle(double peak_angle, double half_width, double x_in_eye) {
-  const double u = x_in_eye / half_width;
-  return u * u >= 1.0 ? 0.0 : peak_angle * std::sqrt(1.0 - u * u);
-}
-
 namespace {
 
 using S = DefaultHeadShape;
@@ -56,7 +51,7 @@ double BackDepth(double y) {
 double FaceRelief(double x, double y) {
   const double ax = std::abs(x);
   double d = 0.0;
-  d += 6.0 * Gauss(y - 21.0, 6.0) * Gauss(ax - 24.0, 22.0);  // Brow ridge.
+  d += 6.0 * Gauss(y - 21.0, 6.0) * Gauss(ax - 24.0, 22.0);            // Brow ridge.
   d -= 9.0 * Gauss(ax - S::kEyeCenterX, 13.0) * Gauss(y - 3.0, 10.0);  // Eye sockets.
   d += 6.0 * Gauss(ax - 46.0, 11.0) * Gauss(y + 22.0, 10.0);           // Cheekbones.
   d -= 3.0 * Gauss(ax - 63.0, 8.0) * Gauss(y - 18.0, 14.0);            // Temples.
@@ -74,7 +69,7 @@ double FaceRelief(double x, double y) {
         d += height * Gauss(x, width);
       }
     }
-    d += 3.0 * Gauss(x, 6.0) * Gauss(y + 40.0, 5.0);         // Tip.
+    d += 3.0 * Gauss(x, 6.0) * Gauss(y + 40.0, 5.0);          // Tip.
     d += 6.0 * Gauss(ax - 13.0, 4.5) * Gauss(y + 46.0, 4.5);  // Alae.
   }
   // Mouth: the dental arch under the lips, the philtrum, two lips with a valley at the slit.
@@ -86,7 +81,7 @@ double FaceRelief(double x, double y) {
   d += 7.0 * Gauss(y - lip_line - 3.2, 2.8) * upper_env;
   d += 8.0 * Gauss(y - lip_line + 4.5, 3.5) * lower_env;
   d -= 2.5 * Gauss(y - lip_line, 1.0) * upper_env;
-  d -= 2.5 * Gauss(y + 84.0, 4.0) * Gauss(ax, 18.0);   // Mentolabial fold.
+  d -= 2.5 * Gauss(y + 84.0, 4.0) * Gauss(ax, 18.0);    // Mentolabial fold.
   d += 11.0 * Gauss(ax, 15.0) * Gauss(y + 102.0, 8.0);  // Chin.
   // Nasolabial folds: a crease from beside the ala to beside the mouth corner, cheek above it.
   {
@@ -138,7 +133,8 @@ Eigen::Vector3d SkinPoint(double theta, double y) {
     const double r = std::hypot(x_in_eye, y - S::kEyeCenterY);
     const double w = 1.0 - SmoothStep(10.5, 13.8, r);
     if (w > 0.0) {
-      const double lid_z = S::kEyeCenterZ + std::sqrt(std::max(0.0, S::kLidRadius * S::kLidRadius - r * r));
+      const double lid_z =
+          S::kEyeCenterZ + std::sqrt(std::max(0.0, S::kLidRadius * S::kLidRadius - r * r));
       z = (1.0 - w) * z + w * lid_z;
     }
   }
@@ -375,15 +371,24 @@ class Builder {
   }
 
   // Closes an eye: the lid margins roll in onto the eyeball, whose exposed part spans the
-  // opening in kEyeballRows rows on the eyeball sphere.
+  // opening in kEyeballRows rows on the eyeball sphere. Points keep their lateral offset and
+  // their angle about the eye's x axis, the coordinates the eyelid model works in.
   void CloseEye(const Slit& slit) {
     const Eigen::Vector3d center(EyeCenterX(slit.side), S::kEyeCenterY, S::kEyeCenterZ);
-    auto onto_eyeball = [&](int v, double radius) {
-      return Add(center + radius * (mesh_.vertices[v] - center).normalized());
+    auto on_eyeball = [&](double x_in_eye, double angle, double radius) {
+      const double rho = std::sqrt(radius * radius - x_in_eye * x_in_eye);
+      return Add(center + Eigen::Vector3d(x_in_eye, rho * std::sin(angle), rho * std::cos(angle)));
+    };
+    auto eye_coordinates = [&](int v) {
+      const Eigen::Vector3d q = mesh_.vertices[v] - center;
+      return std::pair<double, double>(q.x(), std::atan2(q.y(), q.z()));
     };
     const std::vector<int> outer = Loop(slit);
     std::vector<int> inner;
-    for (int v : outer) inner.push_back(onto_eyeball(v, S::kEyeballRadius + 0.3));
+    for (int v : outer) {
+      const auto [x_in_eye, angle] = eye_coordinates(v);
+      inner.push_back(on_eyeball(x_in_eye, angle, S::kEyeballRadius));
+    }
     Strip(outer, inner);
 
     const size_t n = slit.columns.size();
@@ -392,14 +397,11 @@ class Builder {
     for (size_t k = 1; k + 1 < n; ++k) {
       rows[0][k] = inner[k];
       rows[kEyeballRows][k] = inner[outer.size() - k];
-      const Eigen::Vector3d up = (mesh_.vertices[rows[0][k]] - center).normalized();
-      const Eigen::Vector3d down = (mesh_.vertices[rows[kEyeballRows][k]] - center).normalized();
-      const double angle = std::acos(std::clamp(up.dot(down), -1.0, 1.0));
+      const auto [x_in_eye, up] = eye_coordinates(rows[0][k]);
+      const double down = eye_coordinates(rows[kEyeballRows][k]).second;
       for (int r = 1; r < kEyeballRows; ++r) {
         const double t = static_cast<double>(r) / kEyeballRows;
-        const Eigen::Vector3d dir =
-            (std::sin((1 - t) * angle) * up + std::sin(t * angle) * down) / std::sin(angle);
-        rows[r][k] = Add(center + S::kEyeballRadius * dir);
+        rows[r][k] = on_eyeball(x_in_eye, up + t * (down - up), S::kEyeballRadius);
       }
     }
     const int left_corner = inner[0];

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "facecap/face/mesh.h"
+#include "facecap/face/muscle_rig.h"
 
 namespace facecap {
 
@@ -20,19 +21,14 @@ struct DefaultHeadShape {
   static constexpr double kEyeCenterY = 0.0;
   static constexpr double kEyeCenterZ = 66.0;
   static constexpr double kEyeballRadius = 12.5;
-  static constexpr double kLidRadius = 14.0;             // Lid margins lie on this sphere.
-  static constexpr double kEyeHalfWidth = 12.5;          // Canthi at x_eye = +-12.5 mm.
-  static constexpr double kUpperMarginAngle = 0.42;      // rad above the eye's forward axis.
-  static constexpr double kLowerMarginAngle = 0.30;      // rad below it.
-  static constexpr double kLipLineY = -60.0;             // The mouth slit.
-  static constexpr double kLipGap = 1.0;                 // Lips parted by 1 mm in neutral.
-  static constexpr double kMouthHalfWidth = 24.0;        // Mouth corners at x = +-24 mm.
+  static constexpr double kLidRadius = 14.0;         // Lid margins lie on this sphere.
+  static constexpr double kEyeHalfWidth = 12.5;      // Canthi at x_eye = +-12.5 mm.
+  static constexpr double kUpperMarginAngle = 0.42;  // rad above the eye's forward axis.
+  static constexpr double kLowerMarginAngle = 0.30;  // rad below it.
+  static constexpr double kLipLineY = -60.0;         // The mouth slit.
+  static constexpr double kLipGap = 1.0;             // Lips parted by 1 mm in neutral.
+  static constexpr double kMouthHalfWidth = 24.0;    // Mouth corners at x = +-24 mm.
 };
-
-// Lid margin angle about the eye's x axis at lateral offset x_in_eye from the eyeball centre:
-// peak * sqrt(1 - (x/half_width)^2), zero at the canthi. Shared by the generator and the eyelid
-// model, so closing the lids follows the margins the mesh has.
-double LidMarginAngle(double peak_angle, double half_width, double x_in_eye);
 
 // The default head's neutral mesh in the face frame: closed, consistently oriented, about
 // 27k triangles, 150 mm wide and 234 mm chin to crown.

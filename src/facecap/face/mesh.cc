@@ -94,8 +94,8 @@ Mesh ReadObj(const std::filesystem::path& path) {
         // ignored because normals are recomputed from the geometry.
         const std::string index_text = token.substr(0, token.find('/'));
         int index = 0;
-        const auto [end, error] = std::from_chars(
-            index_text.data(), index_text.data() + index_text.size(), index);
+        const auto [end, error] =
+            std::from_chars(index_text.data(), index_text.data() + index_text.size(), index);
         if (error != std::errc() || end != index_text.data() + index_text.size() || index == 0) {
           throw BadInput(Where(path, line), "'" + token + "' is not a face vertex index");
         }
@@ -125,8 +125,10 @@ void WriteObj(const std::filesystem::path& path, const Mesh& mesh,
     out << std::setprecision(17);
     out << "# facecap face, face frame (x subject's left, y up, z out of the face), mm\n";
     out << "o face\n";
-    for (const Eigen::Vector3d& v : vertices) out << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
-    for (const Eigen::Vector3d& n : normals) out << "vn " << n.x() << ' ' << n.y() << ' ' << n.z() << '\n';
+    for (const Eigen::Vector3d& v : vertices)
+      out << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+    for (const Eigen::Vector3d& n : normals)
+      out << "vn " << n.x() << ' ' << n.y() << ' ' << n.z() << '\n';
     for (const Eigen::Vector3i& t : mesh.triangles) {
       out << "f";
       for (int k = 0; k < 3; ++k) out << ' ' << t[k] + 1 << "//" << t[k] + 1;

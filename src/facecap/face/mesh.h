@@ -45,7 +45,6 @@ struct ObjDisc {
 // Writes the mesh (with `vn` vertex normals) as object "face" and each disc as its own object,
 // atomically; doubles with 17 significant digits.
 void WriteObj(const std::filesystem::path& path, const Mesh& mesh,
-              const std::vector<Eigen::Vector3d>& vertices,
-              const std::vector<ObjDisc>& discs = {});
+              const std::vector<Eigen::Vector3d>& vertices, const std::vector<ObjDisc>& discs = {});
 
 }  // namespace facecap
