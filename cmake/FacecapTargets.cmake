@@ -22,14 +22,16 @@ function(facecap_library layer)
   facecap_target_defaults(${target})
 endfunction()
 
-# facecap_test(<layer> <name> [DEPS ...]): builds <name>.cc into a GoogleTest program and
-# registers it as <layer>/<name>. Tests run from the build tree with FACECAP_SOURCE_DIR set, so
-# they can find the repository's data files.
+# facecap_test(<layer> <name> [USES_GL] [DEPS ...]): builds <name>.cc into a GoogleTest program
+# and registers it as <layer>/<name>. Tests run from the build tree with FACECAP_SOURCE_DIR set,
+# so they can find the repository's data files. USES_GL: the test renders through Mesa, whose
+# llvmpipe JIT keeps allocations LeakSanitizer cannot attribute (no symbols, no frames), so leak
+# checking is off for it; AddressSanitizer's other checks stay on.
 function(facecap_test layer name)
   if(NOT FACECAP_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "USES_GL" "" "DEPS" ${ARGN})
   set(target ${layer}_${name})
   add_executable(${target} ${name}.cc)
   target_link_libraries(${target} PRIVATE facecap_${layer} ${ARG_DEPS} GTest::gtest GTest::gtest_main)
@@ -37,4 +39,8 @@ function(facecap_test layer name)
   add_test(NAME ${layer}/${name} COMMAND ${target})
   set_tests_properties(${layer}/${name} PROPERTIES
     ENVIRONMENT "FACECAP_SOURCE_DIR=${PROJECT_SOURCE_DIR};FACECAP_BINARY=$<TARGET_FILE:facecap>")
+  if(ARG_USES_GL)
+    set_tests_properties(${layer}/${name} PROPERTIES
+      ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append:,detect_leaks=0")
+  endif()
 endfunction()
