@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   clang-format
+  opencv-doc  # real stereo chessboard photographs (left01.jpg ...) for the calibration test
 )
 
 missing=()

@@ -2,4 +2,5 @@
 add_subdirectory(util)
 add_subdirectory(geometry)
 add_subdirectory(camera)
+add_subdirectory(calib)
 add_subdirectory(app)

@@ -1,0 +1,358 @@
+#include "facecap/calib/rig_calibration.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <numbers>
+#include <tuple>
+
+#include "facecap/calib/synthetic_board_views.h"
+#include "facecap/camera/standard_rigs.h"
+#include "facecap/util/error.h"
+
+namespace facecap {
+namespace {
+
+constexpr double kNoisePx = 0.1;
+
+// Issue 6's accuracy figures, measured against the truth rig.
+struct Accuracy {
+  double focal_relative = 0;         // max |f - f_true| / f_true over fx, fy and cameras
+  double principal_point_px = 0;     // max |c - c_true|
+  double lens_px = 0;                // max ModelDifferencePx in each camera's own frame
+  double model_px = 0;               // max ModelDifferencePx through the whole rig
+  double baseline_mm = 0;            // max |baseline - true baseline| over camera pairs
+  double relative_rotation_deg = 0;  // max angle of R_est R_true^T (cam_from_rig; cam 0 = I)
+};
+
+// Pixels of a 17 x 13 grid over the whole image, corners included.
+std::vector<Eigen::Vector2d> ImageGrid(const Camera& camera) {
+  std::vector<Eigen::Vector2d> pixels;
+  for (int row = 0; row <= 12; ++row) {
+    for (int col = 0; col <= 16; ++col) {
+      pixels.emplace_back(col * (camera.image_width - 1) / 16.0,
+                          row * (camera.image_height - 1) / 12.0);
+    }
+  }
+  return pixels;
+}
+
+// "A ray projected through the estimate and through truth": every grid pixel is back-projected
+// with the truth camera to a working depth of 800 mm and projected with the estimate; the worst
+// distance to the pixel. With `estimate_from_truth_rig`, through the whole rig: the point goes
+// into the rig frame and through the estimated camera's pose. Without it, in the camera's own
+// frame (the lens alone), where the principal point's error shows in full: a narrow lens
+// (f = 1200 px for 640 px, 30 deg) cannot tell a principal point shift from a small turn of the
+// camera, so the lens alone is known only to about the principal point's accuracy.
+double ModelDifferencePx(const Camera& truth, const Camera& estimate,
+                         const Rigid3* estimate_from_truth_rig) {
+  double worst = 0;
+  for (const Eigen::Vector2d& pixel : ImageGrid(truth)) {
+    const Eigen::Vector3d ray = truth.PixelToRayInCam(pixel);
+    const Eigen::Vector3d point_in_cam = ray * (800.0 / ray.z());
+    const Eigen::Vector2d projected =
+        estimate_from_truth_rig == nullptr
+            ? estimate.ProjectFromCam(point_in_cam)
+            : *estimate.Project(*estimate_from_truth_rig *
+                                (truth.cam_from_rig.Inverse() * point_in_cam));
+    worst = std::max(worst, (projected - pixel).norm());
+  }
+  return worst;
+}
+
+// The rig frame is camera 0's frame, so it inherits camera 0's principal point / rotation
+// ambiguity: the two rigs are compared after the rotation about the rig origin that best maps
+// the truth rig's viewing rays onto the estimate's (Kabsch), the gauge freedom of any
+// calibration. Distances, relative rotations and reprojections do not depend on it.
+Rigid3 EstimateFromTruthRig(const Rig& truth, const Rig& estimate) {
+  Eigen::Matrix3d correlation = Eigen::Matrix3d::Zero();
+  for (int c = 0; c < truth.size(); ++c) {
+    for (const Eigen::Vector2d& pixel : ImageGrid(truth.cameras[c])) {
+      correlation += estimate.cameras[c].PixelToRayInRig(pixel) *
+                     truth.cameras[c].PixelToRayInRig(pixel).transpose();
+    }
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(correlation,
+                                              Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return Rigid3(Eigen::Matrix3d(svd.matrixU() * svd.matrixV().transpose()),
+                Eigen::Vector3d::Zero());
+}
+
+Accuracy MeasureAccuracy(const Rig& truth, const Rig& estimate) {
+  Accuracy accuracy;
+  const Rigid3 estimate_from_truth_rig = EstimateFromTruthRig(truth, estimate);
+  for (int c = 0; c < truth.size(); ++c) {
+    const Camera& t = truth.cameras[c];
+    const Camera& e = estimate.cameras[c];
+    accuracy.focal_relative = std::max(
+        {accuracy.focal_relative, std::abs(e.fx - t.fx) / t.fx, std::abs(e.fy - t.fy) / t.fy});
+    accuracy.principal_point_px =
+        std::max(accuracy.principal_point_px, Eigen::Vector2d(e.cx - t.cx, e.cy - t.cy).norm());
+    accuracy.lens_px = std::max(accuracy.lens_px, ModelDifferencePx(t, e, nullptr));
+    accuracy.model_px =
+        std::max(accuracy.model_px, ModelDifferencePx(t, e, &estimate_from_truth_rig));
+    const Eigen::Matrix3d difference =
+        e.cam_from_rig.rotation * t.cam_from_rig.rotation.transpose();
+    const double angle = std::acos(std::clamp(0.5 * (difference.trace() - 1.0), -1.0, 1.0));
+    accuracy.relative_rotation_deg =
+        std::max(accuracy.relative_rotation_deg, angle * 180.0 / std::numbers::pi);
+    for (int d = c + 1; d < truth.size(); ++d) {
+      accuracy.baseline_mm = std::max(accuracy.baseline_mm,
+                                      std::abs(estimate.BaselineMm(c, d) - truth.BaselineMm(c, d)));
+    }
+  }
+  return accuracy;
+}
+
+Accuracy PrintAccuracy(const Rig& truth, const RigCalibration& calibration,
+                       const std::string& label) {
+  const Accuracy accuracy = MeasureAccuracy(truth, calibration.rig);
+  std::cout << label << ": focal " << 100 * accuracy.focal_relative << " %, principal point "
+            << accuracy.principal_point_px << " px, model " << accuracy.model_px
+            << " px (lens alone " << accuracy.lens_px << " px), baseline " << accuracy.baseline_mm
+            << " mm, rotation " << accuracy.relative_rotation_deg << " deg, rms "
+            << calibration.rms_px << " px, adjustment " << calibration.bundle_adjustment.seconds
+            << " s (" << calibration.bundle_adjustment.iterations << " iterations)\n";
+  EXPECT_TRUE(calibration.bundle_adjustment.converged) << calibration.bundle_adjustment.message;
+  return accuracy;
+}
+
+void ExpectIssueSixAccuracy(const Rig& truth, const RigCalibration& calibration,
+                            const std::string& label) {
+  const Accuracy accuracy = PrintAccuracy(truth, calibration, label);
+  EXPECT_LT(accuracy.focal_relative, 0.002);
+  EXPECT_LT(accuracy.principal_point_px, 1.5);
+  EXPECT_LT(accuracy.model_px, 0.3);
+  EXPECT_LT(accuracy.baseline_mm, 0.2);
+  EXPECT_LT(accuracy.relative_rotation_deg, 0.05);
+  EXPECT_LE(calibration.rms_px, 0.15);
+}
+
+// A large ChArUco board (13 x 10 corners, 390 x 300 mm): held at 0.7-0.9 m it fills most of
+// each 640x480 image, reaching into the corners where the distortion is strongest, and is
+// often seen in part.
+BoardSpec LargeCharuco() { return ParseBoardSpec("charuco:14x11:30:22:DICT_4X4_250"); }
+constexpr int kLargeCharucoMinCorners = 40;
+
+BoardSpec Checkerboard() { return ParseBoardSpec("checkerboard:9x6:30"); }
+
+TEST(RigCalibrationTest, ReproducesThePaperRigFromBoardsSeenByAllCameras) {
+  const Rig truth = MakePaperRig();
+  const BoardSpec board = LargeCharuco();
+  const testing::SyntheticBoardViews views = testing::MakeSyntheticBoardViews(
+      truth, board, StandardRigTargetInRig(truth), 24, kNoisePx, kLargeCharucoMinCorners, 1);
+  const RigCalibration calibration = CalibrateRig(board, views.cameras);
+  ExpectIssueSixAccuracy(truth, calibration, "all cameras");
+  for (const CameraCalibrationResult& camera : calibration.cameras) {
+    EXPECT_EQ(camera.views_used, 24) << camera.name;
+    EXPECT_TRUE(camera.views_rejected.empty()) << camera.name;
+    EXPECT_EQ(camera.outlier_corners, 0) << camera.name;
+    // Gaussian noise of 0.1 px per coordinate: the RMS of the 2-D error is near 0.1 sqrt(2).
+    EXPECT_NEAR(camera.rms_px, kNoisePx * std::sqrt(2.0), 0.01) << camera.name;
+  }
+  // Every board pose is recovered too.
+  for (size_t t = 0; t < views.rig_from_board.size(); ++t) {
+    ASSERT_TRUE(calibration.rig_from_board[t].has_value());
+    EXPECT_LT(
+        (calibration.rig_from_board[t]->translation - views.rig_from_board[t].translation).norm(),
+        2.0);
+  }
+}
+
+TEST(RigCalibrationTest, ChainsThroughACameraWhenAPairSharesNoView) {
+  const Rig truth = MakePaperRig();
+  const BoardSpec board = LargeCharuco();
+  // Views 0-19 are seen by cameras 0 and 1, views 20-39 by cameras 1 and 2: camera 2 shares
+  // views only with camera 1.
+  const auto sees = [](int camera, int view) { return view < 20 ? camera != 2 : camera != 0; };
+  const testing::SyntheticBoardViews views = testing::MakeSyntheticBoardViews(
+      truth, board, StandardRigTargetInRig(truth), 40, kNoisePx, kLargeCharucoMinCorners, 2, sees);
+  const RigCalibration calibration = CalibrateRig(board, views.cameras);
+  ASSERT_EQ(calibration.spanning_tree.size(), 2u);
+  EXPECT_EQ(calibration.spanning_tree[0], std::make_pair(0, 1));
+  EXPECT_EQ(calibration.spanning_tree[1], std::make_pair(1, 2));
+  ExpectIssueSixAccuracy(truth, calibration, "chain");
+  EXPECT_EQ(calibration.cameras[2].views_used, 20);
+  ASSERT_EQ(calibration.cameras[2].views_rejected.size(), 20u);
+  EXPECT_EQ(calibration.cameras[2].views_rejected[0].reason, "board not found");
+}
+
+TEST(RigCalibrationTest, CountsPartlySeenCharucoBoards) {
+  const Rig truth = MakePaperRig();
+  const BoardSpec board = LargeCharuco();
+  // At least 20 of 130 corners: boards that reach far past an image border still count.
+  const testing::SyntheticBoardViews views = testing::MakeSyntheticBoardViews(
+      truth, board, StandardRigTargetInRig(truth), 30, kNoisePx, 20, 3);
+  int partial_views = 0, corners_seen = 0;
+  for (const CameraBoardViews& camera : views.cameras) {
+    for (const auto& seen : camera.observations) {
+      partial_views += seen->size() < board.CornerCount();
+      corners_seen += seen->size();
+    }
+  }
+  ASSERT_GE(partial_views, 60);  // Of 90 camera views.
+  const RigCalibration calibration = CalibrateRig(board, views.cameras);
+  ExpectIssueSixAccuracy(truth, calibration, "partial charuco");
+  int corners_used = 0;
+  for (const CameraCalibrationResult& camera : calibration.cameras) {
+    EXPECT_EQ(camera.views_used, 30) << camera.name;
+    corners_used += camera.corners_used;
+  }
+  EXPECT_EQ(corners_used, corners_seen);
+}
+
+TEST(RigCalibrationTest, FullCheckerboardViews) {
+  // A 9x6 checkerboard of 30 mm squares (240 x 150 mm) seen whole by all cameras: it covers
+  // little of the image at 0.8 m, so the principal point and the rotations are known less well
+  // than with the large board, but every corner of every view counts.
+  const Rig truth = MakePaperRig();
+  const BoardSpec board = ParseBoardSpec("checkerboard:9x6:30");
+  const testing::SyntheticBoardViews views = testing::MakeSyntheticBoardViews(
+      truth, board, StandardRigTargetInRig(truth), 24, kNoisePx, board.CornerCount(), 1);
+  const RigCalibration calibration = CalibrateRig(board, views.cameras);
+  const Accuracy accuracy = PrintAccuracy(truth, calibration, "checkerboard 9x6");
+  EXPECT_LT(accuracy.focal_relative, 0.002);
+  EXPECT_LT(accuracy.baseline_mm, 0.2);
+  EXPECT_LE(calibration.rms_px, 0.15);
+  EXPECT_LT(accuracy.principal_point_px, 3.0);
+  EXPECT_LT(accuracy.relative_rotation_deg, 0.15);
+  EXPECT_LT(accuracy.model_px, 1.5);
+  for (const CameraCalibrationResult& camera : calibration.cameras) {
+    EXPECT_EQ(camera.corners_used, 24 * 54) << camera.name;
+  }
+}
+
+TEST(RigCalibrationTest, RobustToGrossCornerOutliers) {
+  const Rig truth = MakePaperRig();
+  const BoardSpec board = LargeCharuco();
+  testing::SyntheticBoardViews views = testing::MakeSyntheticBoardViews(
+      truth, board, StandardRigTargetInRig(truth), 24, kNoisePx, kLargeCharucoMinCorners, 1);
+  // 15 corners (a few per camera) moved by 8-40 px, as a mis-detected corner would be.
+  std::mt19937 random(5);
+  std::uniform_int_distribution<int> camera_index(0, 2), view_index(0, 23);
+  std::uniform_real_distribution<double> shift(8.0, 40.0), angle(0, 2 * std::numbers::pi);
+  std::vector<std::tuple<int, int, int>> chosen;
+  while (chosen.size() < 15) {
+    const int c = camera_index(random), t = view_index(random);
+    BoardObservation& seen = *views.cameras[c].observations[t];
+    const int i = std::uniform_int_distribution<int>(0, seen.size() - 1)(random);
+    if (std::find(chosen.begin(), chosen.end(), std::make_tuple(c, t, i)) != chosen.end()) {
+      continue;
+    }
+    chosen.emplace_back(c, t, i);
+    const double a = angle(random);
+    seen.corners_px[i] += shift(random) * Eigen::Vector2d(std::cos(a), std::sin(a));
+  }
+  const RigCalibration calibration = CalibrateRig(board, views.cameras);
+  ExpectIssueSixAccuracy(truth, calibration, "outliers");
+  EXPECT_EQ(calibration.bundle_adjustment.outlier_corners, 15);
+  for (const CameraCalibrationResult& camera : calibration.cameras) {
+    EXPECT_EQ(camera.views_used, 24) << camera.name;  // A few bad corners do not cost the view.
+  }
+}
+
+TEST(RigCalibrationTest, RejectsViewsWithReasons) {
+  const Rig truth = MakePaperRig();
+  const BoardSpec board = Checkerboard();
+  testing::SyntheticBoardViews views = testing::MakeSyntheticBoardViews(
+      truth, board, StandardRigTargetInRig(truth), 24, kNoisePx, board.CornerCount(), 6);
+  CameraBoardViews& camera1 = views.cameras[1];
+  camera1.observations[3].reset();
+  camera1.observations[5]->corner_ids.resize(5);
+  camera1.observations[5]->corners_px.resize(5);
+  // Numbered from the opposite corner: fine for camera 1 alone, wrong for the rig.
+  std::reverse(camera1.observations[7]->corners_px.begin(),
+               camera1.observations[7]->corners_px.end());
+  const RigCalibration calibration = CalibrateRig(board, views.cameras);
+  const std::vector<RejectedView>& rejected = calibration.cameras[1].views_rejected;
+  ASSERT_EQ(rejected.size(), 3u);
+  EXPECT_EQ(rejected[0].view, 3);
+  EXPECT_EQ(rejected[0].name, "cam1/3.png");
+  EXPECT_EQ(rejected[0].reason, "board not found");
+  EXPECT_EQ(rejected[1].view, 5);
+  EXPECT_NE(rejected[1].reason.find("too few corners: 5"), std::string::npos) << rejected[1].reason;
+  EXPECT_EQ(rejected[2].view, 7);
+  EXPECT_NE(rejected[2].reason.find("inconsistent with the other cameras"), std::string::npos)
+      << rejected[2].reason;
+  EXPECT_EQ(calibration.cameras[1].views_used, 21);
+  EXPECT_LE(calibration.rms_px, 0.15);
+}
+
+// The message of the facecap::Error `calibrate` throws; fails the test when it throws none or
+// another kind.
+template <typename Function>
+std::string BadInputMessage(Function calibrate) {
+  try {
+    calibrate();
+  } catch (const Error& error) {
+    EXPECT_EQ(error.kind(), ErrorKind::kBadInput);
+    return error.what();
+  }
+  ADD_FAILURE() << "no error";
+  return "";
+}
+
+class RigCalibrationBadInputTest : public ::testing::Test {
+ protected:
+  RigCalibrationBadInputTest()
+      : truth_(MakePaperRig()),
+        board_(Checkerboard()),
+        views_(testing::MakeSyntheticBoardViews(truth_, board_, StandardRigTargetInRig(truth_), 12,
+                                                kNoisePx, board_.CornerCount(), 7)) {}
+  Rig truth_;
+  BoardSpec board_;
+  testing::SyntheticBoardViews views_;
+};
+
+TEST_F(RigCalibrationBadInputTest, DifferentViewCounts) {
+  views_.cameras[2].observations.pop_back();
+  views_.cameras[2].view_names.pop_back();
+  const std::string message = BadInputMessage([&] { CalibrateRig(board_, views_.cameras); });
+  EXPECT_NE(message.find("camera 'cam2'"), std::string::npos) << message;
+  EXPECT_NE(message.find("has 11 images but camera 'cam0' has 12"), std::string::npos) << message;
+}
+
+TEST_F(RigCalibrationBadInputTest, BoardNeverFoundNamesTheImages) {
+  for (auto& seen : views_.cameras[1].observations) seen.reset();
+  const std::string message = BadInputMessage([&] { CalibrateRig(board_, views_.cameras); });
+  EXPECT_NE(message.find("camera 'cam1'"), std::string::npos) << message;
+  EXPECT_NE(message.find("never found"), std::string::npos) << message;
+  EXPECT_NE(message.find("cam1/0.png, cam1/1.png"), std::string::npos) << message;
+}
+
+TEST_F(RigCalibrationBadInputTest, FewerThanFiveSharedViews) {
+  // Cameras 0 and 1 see the board in views 0-3 only: every pair shares 4 views.
+  for (int t = 4; t < 12; ++t) {
+    views_.cameras[0].observations[t].reset();
+    views_.cameras[1].observations[t].reset();
+  }
+  const std::string message = BadInputMessage([&] { CalibrateRig(board_, views_.cameras); });
+  EXPECT_NE(message.find("share only 4 views"), std::string::npos) << message;
+}
+
+TEST_F(RigCalibrationBadInputTest, CameraSharingNoViewIsNamed) {
+  // Camera 2 sees views 6-11 only, which no other camera sees.
+  for (int t = 0; t < 12; ++t) {
+    if (t < 6) {
+      views_.cameras[2].observations[t].reset();
+    } else {
+      views_.cameras[0].observations[t].reset();
+      views_.cameras[1].observations[t].reset();
+    }
+  }
+  const std::string message = BadInputMessage([&] { CalibrateRig(board_, views_.cameras); });
+  EXPECT_NE(message.find("camera 'cam2'"), std::string::npos) << message;
+  EXPECT_NE(message.find("shares no view with any other camera"), std::string::npos) << message;
+}
+
+TEST_F(RigCalibrationBadInputTest, SingleCamera) {
+  views_.cameras.resize(1);
+  const std::string message = BadInputMessage([&] { CalibrateRig(board_, views_.cameras); });
+  EXPECT_NE(message.find("at least two cameras"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace facecap
