@@ -1,5 +1,6 @@
 #include "facecap/calib/board_detection.h"
 
+#include <algorithm>
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -14,20 +15,38 @@ cv::Mat ToGrey(const cv::Mat& image) {
   return grey;
 }
 
+// Mean grey level of the square whose top-left corner is `corner` (row-major id).
+double SquareBrightness(const cv::Mat& grey, const std::vector<cv::Point2f>& corners, int cols,
+                        int corner) {
+  const cv::Point2f centre = 0.25f * (corners[corner] + corners[corner + 1] +
+                                      corners[corner + cols] + corners[corner + cols + 1]);
+  const cv::Rect window(cv::Point(static_cast<int>(centre.x) - 1, static_cast<int>(centre.y) - 1),
+                        cv::Size(3, 3));
+  return cv::mean(grey(window & cv::Rect(0, 0, grey.cols, grey.rows)))[0];
+}
+
 std::optional<BoardObservation> DetectCheckerboard(const cv::Mat& grey, const BoardSpec& spec) {
   const cv::Size pattern(spec.cols, spec.rows);
   std::vector<cv::Point2f> corners;
-  bool found = cv::findChessboardCornersSB(
-      grey, pattern, corners,
-      cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY);
-  if (!found) {
-    // The classic detector copes with some images (strong blur, low contrast at the border)
-    // where the sector-based one does not.
-    found = cv::findChessboardCorners(grey, pattern, corners,
-                                      cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
-    if (!found) return std::nullopt;
+  // The classic detector first: it is many times faster than the sector-based one, which is
+  // the fallback for images (strong blur, low contrast) where the classic one fails.
+  bool found = cv::findChessboardCorners(
+      grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+  if (found) {
     cv::cornerSubPix(grey, corners, cv::Size(5, 5), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-3));
+  } else {
+    found = cv::findChessboardCornersSB(grey, pattern, corners,
+                                        cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_ACCURACY);
+    if (!found) return std::nullopt;
+  }
+  // OpenCV may number the corners from either end. With one odd and one even count of inner
+  // corners (ParseBoardSpec), a half turn swaps the colour of the square at corner 0, so every
+  // camera numbers alike when that square is the dark one: square (0,0) outside the corner grid
+  // shares its colour with its diagonal neighbour, the first square inside it.
+  if (SquareBrightness(grey, corners, spec.cols, 0) >
+      SquareBrightness(grey, corners, spec.cols, 1)) {
+    std::reverse(corners.begin(), corners.end());
   }
   BoardObservation observation;
   for (int id = 0; id < static_cast<int>(corners.size()); ++id) {

@@ -1,0 +1,99 @@
+#include "facecap/calib/calibration_report.h"
+
+#include <cstdio>
+
+#include "facecap/util/atomic_file.h"
+
+namespace facecap {
+namespace {
+
+std::string Format(const char* format, double value) {
+  char text[64];
+  std::snprintf(text, sizeof(text), format, value);
+  return text;
+}
+
+}  // namespace
+
+nlohmann::json CalibrationReportJson(const RigCalibration& calibration, const BoardSpec& board) {
+  nlohmann::json report;
+  report["board"] = board.ToString();
+  report["rms_px"] = calibration.rms_px;
+  report["outlier_corners"] = calibration.bundle_adjustment.outlier_corners;
+  report["bundle_adjustment"] = {{"iterations", calibration.bundle_adjustment.iterations},
+                                 {"seconds", calibration.bundle_adjustment.seconds},
+                                 {"converged", calibration.bundle_adjustment.converged},
+                                 {"message", calibration.bundle_adjustment.message}};
+  report["cameras"] = nlohmann::json::array();
+  for (size_t c = 0; c < calibration.cameras.size(); ++c) {
+    const CameraCalibrationResult& result = calibration.cameras[c];
+    const Camera& camera = calibration.rig.cameras[c];
+    nlohmann::json rejected = nlohmann::json::array();
+    for (const RejectedView& view : result.views_rejected) {
+      rejected.push_back({{"image", view.name}, {"reason", view.reason}});
+    }
+    const std::array<double, 5> dist = camera.distortion.ToArray();
+    report["cameras"].push_back({{"name", result.name},
+                                 {"rms_px", result.rms_px},
+                                 {"views_used", result.views_used},
+                                 {"views_rejected", rejected},
+                                 {"corners_used", result.corners_used},
+                                 {"outlier_corners", result.outlier_corners},
+                                 {"single_camera_rms_px", result.single_camera_rms_px},
+                                 {"image_width", camera.image_width},
+                                 {"image_height", camera.image_height},
+                                 {"fx", camera.fx},
+                                 {"fy", camera.fy},
+                                 {"cx", camera.cx},
+                                 {"cy", camera.cy},
+                                 {"dist", dist}});
+  }
+  report["pairs"] = nlohmann::json::array();
+  for (int i = 0; i < calibration.rig.size(); ++i) {
+    for (int j = i + 1; j < calibration.rig.size(); ++j) {
+      report["pairs"].push_back(
+          {{"cameras", {calibration.rig.cameras[i].name, calibration.rig.cameras[j].name}},
+           {"baseline_mm", calibration.rig.BaselineMm(i, j)},
+           {"axis_angle_deg", calibration.rig.AxisAngleDeg(i, j)}});
+    }
+  }
+  return report;
+}
+
+void WriteCalibrationReport(const RigCalibration& calibration, const BoardSpec& board,
+                            const std::filesystem::path& path) {
+  const nlohmann::json report = CalibrationReportJson(calibration, board);
+  WriteFileAtomically(path, [&](std::ostream& out) { out << report.dump(2) << '\n'; });
+}
+
+void PrintCalibrationReport(const RigCalibration& calibration, std::ostream& out) {
+  out << "camera      rms px  views  rejected  fx        fy        cx       cy       k1       "
+         "k2\n";
+  for (size_t c = 0; c < calibration.cameras.size(); ++c) {
+    const CameraCalibrationResult& result = calibration.cameras[c];
+    const Camera& camera = calibration.rig.cameras[c];
+    char line[256];
+    std::snprintf(line, sizeof(line),
+                  "%-10s  %6.3f  %5d  %8zu  %-8.2f  %-8.2f  %-7.2f  %-7.2f  %-+7.4f  %-+7.4f\n",
+                  result.name.c_str(), result.rms_px, result.views_used,
+                  result.views_rejected.size(), camera.fx, camera.fy, camera.cx, camera.cy,
+                  camera.distortion.k1, camera.distortion.k2);
+    out << line;
+  }
+  out << "overall rms " << Format("%.3f", calibration.rms_px) << " px, "
+      << calibration.bundle_adjustment.outlier_corners << " outlier corners\n";
+  for (int i = 0; i < calibration.rig.size(); ++i) {
+    for (int j = i + 1; j < calibration.rig.size(); ++j) {
+      out << calibration.rig.cameras[i].name << '-' << calibration.rig.cameras[j].name
+          << "  baseline " << Format("%.2f", calibration.rig.BaselineMm(i, j)) << " mm  axis angle "
+          << Format("%.2f", calibration.rig.AxisAngleDeg(i, j)) << " deg\n";
+    }
+  }
+  for (const CameraCalibrationResult& result : calibration.cameras) {
+    for (const RejectedView& view : result.views_rejected) {
+      out << "rejected " << view.name << ": " << view.reason << '\n';
+    }
+  }
+}
+
+}  // namespace facecap
