@@ -28,18 +28,14 @@ double SquareBrightness(const cv::Mat& grey, const std::vector<cv::Point2f>& cor
 std::optional<BoardObservation> DetectCheckerboard(const cv::Mat& grey, const BoardSpec& spec) {
   const cv::Size pattern(spec.cols, spec.rows);
   std::vector<cv::Point2f> corners;
-  // The classic detector first: it is many times faster than the sector-based one, which is
-  // the fallback for images (strong blur, low contrast) where the classic one fails.
-  bool found = cv::findChessboardCorners(
-      grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
-  if (found) {
-    cv::cornerSubPix(grey, corners, cv::Size(5, 5), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-3));
-  } else {
-    found = cv::findChessboardCornersSB(grey, pattern, corners,
-                                        cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_ACCURACY);
-    if (!found) return std::nullopt;
+  // The classic detector with sub-pixel refinement: the sector-based findChessboardCornersSB
+  // took over a second per image here, too slow for hundreds of calibration images.
+  if (!cv::findChessboardCorners(grey, pattern, corners,
+                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
+    return std::nullopt;
   }
+  cv::cornerSubPix(grey, corners, cv::Size(5, 5), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-3));
   // OpenCV may number the corners from either end. With one odd and one even count of inner
   // corners (ParseBoardSpec), a half turn swaps the colour of the square at corner 0, so every
   // camera numbers alike when that square is the dark one: square (0,0) outside the corner grid

@@ -21,9 +21,8 @@ struct BoardObservation {
   int size() const { return static_cast<int>(corner_ids.size()); }
 };
 
-// Checkerboards: cv::findChessboardCorners + cv::cornerSubPix, falling back on
-// cv::findChessboardCornersSB; the whole board or nothing, numbered so that the square at
-// corner 0 is dark (the same numbering in every camera). ChArUco:
+// Checkerboards: cv::findChessboardCorners + cv::cornerSubPix; the whole board or nothing, numbered
+// so that the square at corner 0 is dark (the same numbering in every camera). ChArUco:
 // cv::aruco::detectMarkers + interpolateCornersCharuco (sub-pixel), any corners seen.
 // `image` is 8-bit grey or BGR. nullopt when the board is not found.
 std::optional<BoardObservation> DetectBoard(const cv::Mat& image, const BoardSpec& spec);

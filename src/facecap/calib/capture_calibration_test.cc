@@ -204,13 +204,23 @@ BoardSpec* CaptureCalibrationTest::board_ = nullptr;
 fs::path* CaptureCalibrationTest::capture_ = nullptr;
 std::vector<Rigid3>* CaptureCalibrationTest::poses_ = nullptr;
 
+// One run of `facecap calibrate` (CalibrateCaptureFolder inside) on the rendered images: the
+// rig it writes is held against the rig rendered, the report against the rig.
 TEST_F(CaptureCalibrationTest, CalibratesFromRenderedImages) {
-  const RigCalibration calibration = CalibrateCaptureFolder(*capture_, *board_);
+  const fs::path out = TestDir("command_out") / "rig.yaml";
+  const Result result = RunFacecap("calibrate " + capture_->string() + " --board " +
+                                   board_->ToString() + " --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("cam0-cam1  baseline"), std::string::npos) << result.output;
+  const Rig rig = ReadRig(out);
+  ASSERT_EQ(rig.size(), 3);
+  std::ifstream report_file(out.parent_path() / "calibration_report.json");
+  const nlohmann::json report = nlohmann::json::parse(report_file);
+
   double focal = 0, principal_point = 0, baseline = 0, rotation_deg = 0;
   for (int c = 0; c < rig_->size(); ++c) {
     const Camera& t = rig_->cameras[c];
-    const Camera& e = calibration.rig.cameras[c];
-    EXPECT_EQ(calibration.cameras[c].views_used, kViews);
+    const Camera& e = rig.cameras[c];
     focal = std::max({focal, std::abs(e.fx / t.fx - 1), std::abs(e.fy / t.fy - 1)});
     principal_point = std::max(principal_point, Eigen::Vector2d(e.cx - t.cx, e.cy - t.cy).norm());
     const Eigen::Matrix3d difference =
@@ -219,40 +229,31 @@ TEST_F(CaptureCalibrationTest, CalibratesFromRenderedImages) {
         std::max(rotation_deg, std::acos(std::clamp(0.5 * (difference.trace() - 1), -1.0, 1.0)) *
                                    180 / std::numbers::pi);
     for (int d = c + 1; d < rig_->size(); ++d) {
-      baseline =
-          std::max(baseline, std::abs(calibration.rig.BaselineMm(c, d) - rig_->BaselineMm(c, d)));
+      baseline = std::max(baseline, std::abs(rig.BaselineMm(c, d) - rig_->BaselineMm(c, d)));
     }
+    const nlohmann::json& camera = report["cameras"][c];
+    EXPECT_EQ(camera["name"], t.name);
+    // Steeply tilted boards near an image border are sometimes not found; nothing else may
+    // cost a view.
+    EXPECT_EQ(camera["views_used"].get<int>() + camera["views_rejected"].size(), kViews);
+    EXPECT_GE(camera["views_used"].get<int>(), kViews - 4);
+    for (const nlohmann::json& rejected : camera["views_rejected"]) {
+      EXPECT_EQ(rejected["reason"], "board not found") << rejected["image"];
+    }
+    EXPECT_NEAR(camera["fx"].get<double>(), e.fx, 1e-9);
+    EXPECT_EQ(camera["dist"].size(), 5u);
   }
+  const double rms = report["rms_px"].get<double>();
   std::cout << "rendered images: focal " << 100 * focal << " %, principal point " << principal_point
             << " px, baseline " << baseline << " mm, rotation " << rotation_deg << " deg, rms "
-            << calibration.rms_px << " px\n";
-  // The renderer's sampling and the detector's bias add to the noise: looser than issue 6's
-  // figures, which are for the simulator's calibration preset.
+            << rms << " px\n";
+  // The renderer's sampling and the detector's bias add to the image noise: looser than issue
+  // 6's figures, which are for the simulator's calibration preset.
   EXPECT_LT(focal, 0.005);
   EXPECT_LT(principal_point, 5.0);
   EXPECT_LT(baseline, 1.0);
   EXPECT_LT(rotation_deg, 0.3);
-  EXPECT_LT(calibration.rms_px, 0.3);
-}
-
-TEST_F(CaptureCalibrationTest, CommandWritesRigAndReport) {
-  const fs::path out = TestDir("command_out") / "rig.yaml";
-  const Result result = RunFacecap("calibrate " + capture_->string() + " --board " +
-                                   board_->ToString() + " --out " + out.string());
-  ASSERT_EQ(result.exit_code, 0) << result.output;
-  EXPECT_NE(result.output.find("cam0-cam1  baseline"), std::string::npos) << result.output;
-  const Rig rig = ReadRig(out);
-  EXPECT_EQ(rig.size(), 3);
-  EXPECT_NEAR(rig.BaselineMm(0, 1), rig_->BaselineMm(0, 1), 1.0);
-  std::ifstream report_file(out.parent_path() / "calibration_report.json");
-  const nlohmann::json report = nlohmann::json::parse(report_file);
-  ASSERT_EQ(report["cameras"].size(), 3u);
-  EXPECT_EQ(report["cameras"][1]["name"], "cam1");
-  EXPECT_EQ(report["cameras"][1]["views_used"], kViews);
-  EXPECT_TRUE(report["cameras"][1]["views_rejected"].empty());
-  EXPECT_NEAR(report["cameras"][1]["fx"].get<double>(), rig.cameras[1].fx, 1e-9);
-  EXPECT_EQ(report["cameras"][1]["dist"].size(), 5u);
-  EXPECT_LT(report["rms_px"].get<double>(), 0.3);
+  EXPECT_LT(rms, 0.3);
   ASSERT_EQ(report["pairs"].size(), 3u);
   EXPECT_NEAR(report["pairs"][0]["baseline_mm"].get<double>(), rig.BaselineMm(0, 1), 1e-9);
   EXPECT_NEAR(report["pairs"][2]["axis_angle_deg"].get<double>(), rig.AxisAngleDeg(1, 2), 1e-9);
@@ -260,28 +261,28 @@ TEST_F(CaptureCalibrationTest, CommandWritesRigAndReport) {
 }
 
 TEST_F(CaptureCalibrationTest, DifferentImageCounts) {
-  const fs::path dir = CopyCapture("counts", 8);
-  fs::remove(dir / "cam1" / ImageName(7));
+  const fs::path dir = CopyCapture("counts", 6);
+  fs::remove(dir / "cam1" / ImageName(5));
   const std::string output = ExpectBadInput(dir);
   EXPECT_NE(output.find("camera 'cam1'"), std::string::npos) << output;
-  EXPECT_NE(output.find("has 7 images but camera 'cam0' has 8"), std::string::npos) << output;
+  EXPECT_NE(output.find("has 5 images but camera 'cam0' has 6"), std::string::npos) << output;
   fs::remove_all(dir);
 }
 
 TEST_F(CaptureCalibrationTest, ImagesOfDifferentSizesInOneCamera) {
-  const fs::path dir = CopyCapture("sizes", 8);
+  const fs::path dir = CopyCapture("sizes", 6);
   const fs::path image = dir / "cam0" / ImageName(3);
   cv::Mat smaller;
   cv::resize(cv::imread(image.string()), smaller, cv::Size(320, 240));
   cv::imwrite(image.string(), smaller);
   const std::string output = ExpectBadInput(dir);
-  EXPECT_NE(output.find("003.png is 320x240 but"), std::string::npos) << output;
+  EXPECT_NE(output.find("003.png: is 320x240 but"), std::string::npos) << output;
   fs::remove_all(dir);
 }
 
 TEST_F(CaptureCalibrationTest, BoardNeverFoundNamesTheImages) {
-  const fs::path dir = CopyCapture("never_found", 8);
-  for (int t = 0; t < 8; ++t) Blank(dir / "cam2" / ImageName(t));
+  const fs::path dir = CopyCapture("never_found", 6);
+  for (int t = 0; t < 6; ++t) Blank(dir / "cam2" / ImageName(t));
   const std::string output = ExpectBadInput(dir);
   EXPECT_NE(output.find("camera 'cam2'"), std::string::npos) << output;
   EXPECT_NE(output.find("never found"), std::string::npos) << output;
