@@ -12,6 +12,7 @@ packages=(
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   clang-format
   chromium
+  opencv-doc  # real stereo chessboard photographs (left01.jpg ...) for the calibration test
 )
 
 command -v node >/dev/null || packages+=(nodejs npm)
