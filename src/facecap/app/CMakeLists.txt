@@ -1,5 +1,5 @@
-facecap_library(app SOURCES run.cc rig_command.cc demo_command.cc
-                DEPS facecap_camera CLI11::CLI11)
+facecap_library(app SOURCES run.cc rig_command.cc demo_command.cc simulate_command.cc
+                DEPS facecap_sim facecap_camera CLI11::CLI11)
 target_compile_definitions(facecap_app PRIVATE FACECAP_VERSION="${PROJECT_VERSION}")
 
 add_executable(facecap main.cc)

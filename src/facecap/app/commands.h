@@ -10,5 +10,6 @@ namespace facecap::app {
 
 void AddRigCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
+void AddSimulateCommand(CLI::App& app);
 
 }  // namespace facecap::app

@@ -19,6 +19,7 @@ int Run(int argc, const char* const* argv, std::ostream& err) {
 
   AddRigCommand(app);
   AddDemoCommand(app);
+  AddSimulateCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -8,14 +8,6 @@
 namespace facecap {
 namespace fs = std::filesystem;
 
-fs::path TakeVideoPath(const fs::path& take, int camera) {
-  return take / ("cam" + std::to_string(camera) + ".mkv");
-}
-
-fs::path TakeImageFolderPath(const fs::path& take, int camera) {
-  return take / ("cam" + std::to_string(camera));
-}
-
 namespace {
 
 // The first of cam<i>.mkv, cam<i>/, <name>.mkv, <name>/ that exists.

@@ -14,12 +14,9 @@
 
 #include "facecap/camera/rig.h"
 #include "facecap/io/frame_source.h"
+#include "facecap/io/take_folder.h"
 
 namespace facecap {
-
-// The per-camera source names a take uses: cam0.mkv and cam0/ for camera 0.
-std::filesystem::path TakeVideoPath(const std::filesystem::path& take, int camera);
-std::filesystem::path TakeImageFolderPath(const std::filesystem::path& take, int camera);
 
 struct TakeReaderOptions {
   // Cameras that stopped at different times: when true the take is read up to the shortest

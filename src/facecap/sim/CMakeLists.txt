@@ -1,0 +1,5 @@
+facecap_library(sim SOURCES random.cc sensor.cc pixel_rays.cc board.cc board_renderer.cc
+                            calibration_take.cc
+                DEPS facecap_io facecap_camera facecap_util ${OpenCV_LIBS})
+facecap_test(sim random_test)
+facecap_test(sim calibration_take_test)
