@@ -44,6 +44,9 @@ cv::Mat RenderBoardRadiance(const Camera& camera, const PixelRays& rays, const B
     for (int i = 0; i < n; ++i) offsets.emplace_back((i + 0.5f) / n - 0.5f, (j + 0.5f) / n - 0.5f);
   }
   const float weight = 1.0f / static_cast<float>(offsets.size());
+  const float outer = 0.5f - 0.5f / n;
+  const Eigen::Vector2f corners[4] = {
+      {-outer, -outer}, {outer, -outer}, {-outer, outer}, {outer, outer}};
 
   cv::Mat radiance(camera.image_height, camera.image_width, CV_32FC1);
   for (int y = 0; y < camera.image_height; ++y) {
@@ -54,16 +57,25 @@ cv::Mat RenderBoardRadiance(const Camera& camera, const PixelRays& rays, const B
     for (int x = 0; x < camera.image_width; ++x) {
       const Eigen::Vector2f& centre = rays.Normalized(x, y);
       const Eigen::Matrix2f& jacobian = rays.Jacobian(x, y);
-      float sum = 0;
-      for (const Eigen::Vector2f& offset : offsets) {
+      auto sample = [&](const Eigen::Vector2f& offset) {
         const Eigen::Vector2f normalized = centre + jacobian * offset;
         const Eigen::Vector3f q =
             normalized_to_board * Eigen::Vector3f(normalized.x(), normalized.y(), 1);
         // q = (X, Y, 1) / depth: the board lies in front of the camera only for q_z > 0.
-        float albedo = -1;
-        if (q.z() > 0) albedo = board.Albedo(q.x() / q.z(), q.y() / q.z());
-        sum += albedo < 0 ? background : albedo * lit_dn;
+        const float albedo = q.z() > 0 ? board.Albedo(q.x() / q.z(), q.y() / q.z()) : -1.0f;
+        return albedo < 0 ? background : albedo * lit_dn;
+      };
+      // Adaptive supersampling: when the four outermost samples agree the pixel lies inside one
+      // uniform region (the board's smallest feature, a marker bit, spans several pixels), so
+      // the full grid would give the same value; only pixels on an edge pay for all samples.
+      const float first = sample(corners[0]);
+      if (sample(corners[1]) == first && sample(corners[2]) == first &&
+          sample(corners[3]) == first) {
+        row[x] = first;
+        continue;
       }
+      float sum = 0;
+      for (const Eigen::Vector2f& offset : offsets) sum += sample(offset);
       row[x] = sum * weight;
     }
   }
