@@ -1,0 +1,294 @@
+#include "facecap/sim/rasterizer.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace facecap {
+
+namespace {
+constexpr float kNearMm = 10;
+constexpr int kMaxSubdivision = 6;
+}  // namespace
+
+void AssignDiscsToTriangles(const std::vector<RenderDisc>& discs, float margin_mm,
+                            RenderMesh& mesh) {
+  std::vector<std::vector<int>> per_triangle(mesh.triangles.size());
+  bool any = false;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Eigen::Vector3i& triangle = mesh.triangles[t];
+    for (size_t d = 0; d < discs.size(); ++d) {
+      const float reach = discs[d].radius_mm + margin_mm;
+      // The triangle may touch the disc when its nearest point is within reach; its vertices'
+      // distances bound that from above by at most the longest edge, added to the reach.
+      const Eigen::Vector3f& a = mesh.positions_in_rig[triangle[0]];
+      const Eigen::Vector3f& b = mesh.positions_in_rig[triangle[1]];
+      const Eigen::Vector3f& c = mesh.positions_in_rig[triangle[2]];
+      const float edge = std::max({(a - b).norm(), (b - c).norm(), (c - a).norm()});
+      const float nearest =
+          std::min({(a - discs[d].centre_in_rig).norm(), (b - discs[d].centre_in_rig).norm(),
+                    (c - discs[d].centre_in_rig).norm()});
+      if (nearest <= reach + edge) {
+        per_triangle[t].push_back(static_cast<int>(d));
+        any = true;
+      }
+    }
+  }
+  mesh.disc_begin.clear();
+  mesh.disc_index.clear();
+  if (!any) return;
+  mesh.disc_begin.reserve(mesh.triangles.size() + 1);
+  for (const std::vector<int>& list : per_triangle) {
+    mesh.disc_begin.push_back(static_cast<int>(mesh.disc_index.size()));
+    mesh.disc_index.insert(mesh.disc_index.end(), list.begin(), list.end());
+  }
+  mesh.disc_begin.push_back(static_cast<int>(mesh.disc_index.size()));
+}
+
+Rasterizer::Rasterizer(const Camera& camera)
+    : camera_(camera), width_(camera.image_width), height_(camera.image_height) {
+  fx_ = static_cast<float>(camera.fx);
+  fy_ = static_cast<float>(camera.fy);
+  cx_ = static_cast<float>(camera.cx);
+  cy_ = static_cast<float>(camera.cy);
+  k1_ = static_cast<float>(camera.distortion.k1);
+  k2_ = static_cast<float>(camera.distortion.k2);
+  p1_ = static_cast<float>(camera.distortion.p1);
+  p2_ = static_cast<float>(camera.distortion.p2);
+  k3_ = static_cast<float>(camera.distortion.k3);
+  cam_from_rig_rotation_ = camera.cam_from_rig.rotation.cast<float>();
+  cam_from_rig_translation_ = camera.cam_from_rig.translation.cast<float>();
+  const size_t pixels = static_cast<size_t>(width_) * height_;
+  depth_.assign(pixels, 0.0f);
+  pass_.assign(pixels, 0.0f);
+  background_.assign(height_, 0.0f);
+  accumulated_ = cv::Mat(height_, width_, CV_32FC1, cv::Scalar(0));
+  min_x_ = 0;
+  min_y_ = 0;
+  max_x_ = width_ - 1;
+  max_y_ = height_ - 1;
+}
+
+void Rasterizer::BeginFrame() { accumulated_.setTo(0); }
+
+Rasterizer::Vertex Rasterizer::Project(const Eigen::Vector3f& point_in_cam) const {
+  Vertex vertex;
+  vertex.point_in_cam = point_in_cam;
+  if (point_in_cam.z() < kNearMm) return vertex;
+  // Camera::ProjectFromCam in single precision (the same OpenCV model, camera.h).
+  const float inverse_depth = 1.0f / point_in_cam.z();
+  const float x = point_in_cam.x() * inverse_depth, y = point_in_cam.y() * inverse_depth;
+  const float r2 = x * x + y * y;
+  const float radial = 1 + r2 * (k1_ + r2 * (k2_ + r2 * k3_));
+  const float xd = x * radial + 2 * p1_ * x * y + p2_ * (r2 + 2 * x * x);
+  const float yd = y * radial + p1_ * (r2 + 2 * y * y) + 2 * p2_ * x * y;
+  vertex.x = fx_ * xd + cx_ + jitter_.x();
+  vertex.y = fy_ * yd + cy_ + jitter_.y();
+  vertex.inverse_depth = inverse_depth;
+  vertex.in_front = true;
+  return vertex;
+}
+
+void Rasterizer::ProjectMesh(const RenderMesh& mesh, const RenderLighting* lighting) {
+  vertices_.resize(mesh.positions_in_rig.size());
+  Eigen::Vector3f to_light = Eigen::Vector3f::Zero();
+  if (lighting) to_light = cam_from_rig_rotation_ * lighting->to_light_in_rig;
+  for (size_t i = 0; i < mesh.positions_in_rig.size(); ++i) {
+    const Eigen::Vector3f point_in_cam =
+        cam_from_rig_rotation_ * mesh.positions_in_rig[i] + cam_from_rig_translation_;
+    Vertex& vertex = vertices_[i];
+    vertex = Project(point_in_cam);
+    if (!lighting || !vertex.in_front) continue;
+    const Eigen::Vector3f normal = cam_from_rig_rotation_ * mesh.normals_in_rig[i];
+    const float diffuse = std::max(0.0f, normal.dot(to_light));
+    const float light =
+        lighting->white_dn * (lighting->ambient + (1 - lighting->ambient) * diffuse);
+    float specular = 0;
+    if (!mesh.gloss.empty() && mesh.gloss[i] > 0 && diffuse > 0) {
+      // Blinn-Phong: the half vector between the light and the view direction.
+      const Eigen::Vector3f half = (to_light - point_in_cam.normalized()).normalized();
+      specular = lighting->white_dn * mesh.gloss[i] *
+                 std::pow(std::max(0.0f, normal.dot(half)), lighting->specular_exponent);
+    }
+    vertex.light = light;
+    vertex.specular = specular;
+    vertex.radiance = light * mesh.albedo[i] + specular;
+  }
+}
+
+void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& c, const int* discs,
+                                int disc_count, bool depth_only, int depth) {
+  if (!a.in_front || !b.in_front || !c.in_front) return;
+  const float min_xf = std::min({a.x, b.x, c.x}), max_xf = std::max({a.x, b.x, c.x});
+  const float min_yf = std::min({a.y, b.y, c.y}), max_yf = std::max({a.y, b.y, c.y});
+  if (max_xf < 0 || max_yf < 0 || min_xf > width_ - 1 || min_yf > height_ - 1) return;
+  if ((max_xf - min_xf > kMaxEdgePx || max_yf - min_yf > kMaxEdgePx) && depth < kMaxSubdivision) {
+    // Lens distortion bends a large triangle's edges: split at the 3-D midpoints and project
+    // those, so the drawn outline follows the lens.
+    auto midpoint = [&](const Vertex& p, const Vertex& q) {
+      Vertex m = Project(0.5f * (p.point_in_cam + q.point_in_cam));
+      m.radiance = 0.5f * (p.radiance + q.radiance);
+      m.light = 0.5f * (p.light + q.light);
+      m.specular = 0.5f * (p.specular + q.specular);
+      return m;
+    };
+    const Vertex ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+    RasterTriangle(a, ab, ca, discs, disc_count, depth_only, depth + 1);
+    RasterTriangle(ab, b, bc, discs, disc_count, depth_only, depth + 1);
+    RasterTriangle(ca, bc, c, discs, disc_count, depth_only, depth + 1);
+    RasterTriangle(ab, bc, ca, discs, disc_count, depth_only, depth + 1);
+    return;
+  }
+  const float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+  if (std::abs(area) < 1e-12f) return;
+  const float inverse_area = 1.0f / area;
+  const int x0 = std::max(0, static_cast<int>(std::ceil(min_xf)));
+  const int x1 = std::min(width_ - 1, static_cast<int>(std::floor(max_xf)));
+  const int y0 = std::max(0, static_cast<int>(std::ceil(min_yf)));
+  const int y1 = std::min(height_ - 1, static_cast<int>(std::floor(max_yf)));
+  if (x0 > x1 || y0 > y1) return;
+  min_x_ = std::min(min_x_, x0);
+  max_x_ = std::max(max_x_, x1);
+  min_y_ = std::min(min_y_, y0);
+  max_y_ = std::max(max_y_, y1);
+
+  // Barycentric weights of a and b as edge functions, stepped incrementally along x.
+  const float dwa_dx = (b.y - c.y) * inverse_area, dwa_dy = (c.x - b.x) * inverse_area;
+  const float dwb_dx = (c.y - a.y) * inverse_area, dwb_dy = (a.x - c.x) * inverse_area;
+  const float wa_origin = ((b.x - x0) * (c.y - y0) - (b.y - y0) * (c.x - x0)) * inverse_area;
+  const float wb_origin = ((c.x - x0) * (a.y - y0) - (c.y - y0) * (a.x - x0)) * inverse_area;
+  // Attributes divided by depth interpolate linearly on screen (perspective-correct).
+  const float ia = a.inverse_depth, ib = b.inverse_depth, ic = c.inverse_depth;
+  const float ra = a.radiance * ia, rb = b.radiance * ib, rc = c.radiance * ic;
+  constexpr float kInside = -1e-6f;
+
+  for (int y = y0; y <= y1; ++y) {
+    float wa = wa_origin + (y - y0) * dwa_dy;
+    float wb = wb_origin + (y - y0) * dwb_dy;
+    float* depth_row = depth_.data() + static_cast<size_t>(y) * width_;
+    float* pass_row = pass_.data() + static_cast<size_t>(y) * width_;
+    for (int x = x0; x <= x1; ++x, wa += dwa_dx, wb += dwb_dx) {
+      const float wc = 1.0f - wa - wb;
+      if (wa < kInside || wb < kInside || wc < kInside) continue;
+      const float inverse_depth = wa * ia + wb * ib + wc * ic;
+      if (inverse_depth <= depth_row[x]) continue;
+      depth_row[x] = inverse_depth;
+      if (depth_only) continue;
+      const float z = 1.0f / inverse_depth;
+      float radiance = (wa * ra + wb * rb + wc * rc) * z;
+      if (disc_count > 0) {
+        // The surface point under this sample, perspective-correct, tested against each disc.
+        const Eigen::Vector3f point = (wa * ia) * z * a.point_in_cam +
+                                      (wb * ib) * z * b.point_in_cam +
+                                      (wc * ic) * z * c.point_in_cam;
+        for (int k = 0; k < disc_count; ++k) {
+          const int d = discs[k];
+          const float distance = (point - discs_in_cam_[d]).norm();
+          const float coverage =
+              std::clamp((disc_radius_[d] - distance) / disc_edge_mm_ + 0.5f, 0.0f, 1.0f);
+          if (coverage > 0) {
+            const float light =
+                ((wa * ia) * a.light + (wb * ib) * b.light + (wc * ic) * c.light) * z;
+            const float specular =
+                ((wa * ia) * a.specular + (wb * ib) * b.specular + (wc * ic) * c.specular) * z;
+            radiance += coverage * (light * disc_albedo_[d] + specular - radiance);
+          }
+        }
+      }
+      pass_row[x] = radiance;
+    }
+  }
+}
+
+void Rasterizer::DrawPass(const std::vector<const RenderMesh*>& meshes,
+                          const std::vector<RenderDisc>& discs, const RenderLighting& lighting,
+                          const Eigen::Vector2f& jitter_px, float weight) {
+  jitter_ = jitter_px;
+  disc_edge_mm_ = lighting.disc_edge_mm;
+  for (int y = 0; y < height_; ++y) {
+    background_[y] =
+        lighting.background_top_dn + (lighting.background_bottom_dn - lighting.background_top_dn) *
+                                         static_cast<float>(y) / std::max(1, height_ - 1);
+  }
+  // The whole pass buffer starts as the background; afterwards only the region drawn is reset.
+  ClearPass();
+  discs_in_cam_.resize(discs.size());
+  disc_radius_.resize(discs.size());
+  disc_albedo_.resize(discs.size());
+  for (size_t d = 0; d < discs.size(); ++d) {
+    discs_in_cam_[d] = cam_from_rig_rotation_ * discs[d].centre_in_rig + cam_from_rig_translation_;
+    disc_radius_[d] = discs[d].radius_mm;
+    disc_albedo_[d] = discs[d].albedo;
+  }
+  min_x_ = width_;
+  min_y_ = height_;
+  max_x_ = -1;
+  max_y_ = -1;
+  for (const RenderMesh* mesh : meshes) {
+    ProjectMesh(*mesh, &lighting);
+    const bool has_discs = !mesh->disc_begin.empty();
+    for (size_t t = 0; t < mesh->triangles.size(); ++t) {
+      const Eigen::Vector3i& triangle = mesh->triangles[t];
+      const Vertex& a = vertices_[triangle[0]];
+      const Vertex& b = vertices_[triangle[1]];
+      const Vertex& c = vertices_[triangle[2]];
+      if (!a.in_front || !b.in_front || !c.in_front) continue;
+      // Back faces: the geometric normal, oriented like the vertex normals, points away from
+      // the camera (at the origin of the camera frame).
+      Eigen::Vector3f normal =
+          (b.point_in_cam - a.point_in_cam).cross(c.point_in_cam - a.point_in_cam);
+      const Eigen::Vector3f vertex_normals = mesh->normals_in_rig[triangle[0]] +
+                                             mesh->normals_in_rig[triangle[1]] +
+                                             mesh->normals_in_rig[triangle[2]];
+      if (normal.dot(cam_from_rig_rotation_ * vertex_normals) < 0) normal = -normal;
+      if (normal.dot(a.point_in_cam) >= 0) continue;
+      const int* disc_list = nullptr;
+      int disc_count = 0;
+      if (has_discs) {
+        disc_list = mesh->disc_index.data() + mesh->disc_begin[t];
+        disc_count = mesh->disc_begin[t + 1] - mesh->disc_begin[t];
+      }
+      RasterTriangle(a, b, c, disc_list, disc_count, false, 0);
+    }
+  }
+  // Accumulate: the frame starts at zero, every pass adds weight * (its radiance).
+  for (int y = 0; y < height_; ++y) {
+    float* out = accumulated_.ptr<float>(y);
+    const float* pass_row = pass_.data() + static_cast<size_t>(y) * width_;
+    if (y < min_y_ || y > max_y_) {
+      const float value = weight * background_[y];
+      for (int x = 0; x < width_; ++x) out[x] += value;
+      continue;
+    }
+    for (int x = 0; x < width_; ++x) out[x] += weight * pass_row[x];
+  }
+}
+
+void Rasterizer::ClearPass() {
+  if (max_x_ < min_x_) return;
+  for (int y = min_y_; y <= max_y_; ++y) {
+    float* pass_row = pass_.data() + static_cast<size_t>(y) * width_;
+    float* depth_row = depth_.data() + static_cast<size_t>(y) * width_;
+    std::fill(pass_row + min_x_, pass_row + max_x_ + 1, background_[y]);
+    std::fill(depth_row + min_x_, depth_row + max_x_ + 1, 0.0f);
+  }
+}
+
+void Rasterizer::DrawDepth(const std::vector<const RenderMesh*>& meshes) {
+  jitter_ = Eigen::Vector2f::Zero();
+  // The visibility depth must be valid everywhere: clear it whole, and leave the pass buffers
+  // marked as touched everywhere so that the next pass clears them whole too.
+  std::fill(depth_.begin(), depth_.end(), 0.0f);
+  for (const RenderMesh* mesh : meshes) {
+    ProjectMesh(*mesh, nullptr);
+    for (const Eigen::Vector3i& triangle : mesh->triangles) {
+      RasterTriangle(vertices_[triangle[0]], vertices_[triangle[1]], vertices_[triangle[2]],
+                     nullptr, 0, true, 0);
+    }
+  }
+  min_x_ = 0;
+  min_y_ = 0;
+  max_x_ = width_ - 1;
+  max_y_ = height_ - 1;
+}
+
+}  // namespace facecap

@@ -1,0 +1,119 @@
+#pragma once
+
+// A software rasteriser for triangle meshes seen through facecap's full camera model (pinhole
+// plus OpenCV distortion). Written here rather than taken from OpenGL because the images must
+// be identical bytes on every machine for a seed and must follow the lens model exactly: every
+// vertex is projected with the camera's distortion, and triangles larger than kMaxEdgePx on
+// screen are subdivided (3-D midpoints, projected again) so that edges bent by the lens are
+// followed too.
+//
+// Per pass: depth buffer (inverse depth), back faces culled with the geometric normal oriented
+// by the vertex normals, Gouraud-interpolated Lambert + ambient + Blinn-Phong shading
+// interpolated perspective-correctly, marker discs tested per fragment on the interpolated
+// surface point (so they come out as ellipses when slanted and are hidden by whatever lies in
+// front). Several passes with sub-pixel jitter and sub-frame times are averaged: anti-aliasing
+// and motion blur at once.
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "facecap/camera/camera.h"
+
+namespace facecap {
+
+// A disc on a surface: a marker. It colours the surface points within radius_mm of its centre.
+struct RenderDisc {
+  Eigen::Vector3f centre_in_rig;
+  float radius_mm = 3;
+  float albedo = 1.0f;
+};
+
+struct RenderMesh {
+  std::vector<Eigen::Vector3f> positions_in_rig;
+  std::vector<Eigen::Vector3f> normals_in_rig;  // Unit, pointing out of the surface.
+  std::vector<float> albedo;                    // Per vertex, 0..1.
+  std::vector<float> gloss;                     // Specular strength per vertex (0 = matte).
+  std::vector<Eigen::Vector3i> triangles;
+  // Discs that may touch triangle t: disc_index[disc_begin[t] .. disc_begin[t + 1]) index the
+  // disc list passed to the rasteriser. Empty disc_begin: no discs on this mesh.
+  std::vector<int> disc_begin;
+  std::vector<int> disc_index;
+};
+
+// Fills mesh.disc_begin / disc_index: triangle t may show disc d when a vertex of t lies within
+// radius + margin_mm of d's centre. Done once on the neutral mesh; the margin covers the motion of
+// the surface under the disc during the performance.
+void AssignDiscsToTriangles(const std::vector<RenderDisc>& discs, float margin_mm,
+                            RenderMesh& mesh);
+
+struct RenderLighting {
+  float white_dn = 230;  // Radiance of albedo 1 facing the light fully.
+  float ambient = 0.3f;  // Share of light from everywhere.
+  Eigen::Vector3f to_light_in_rig = Eigen::Vector3f(-0.3f, -0.8f, -1.0f).normalized();
+  float specular_exponent = 40;
+  float background_top_dn = 60;
+  float background_bottom_dn = 40;
+  float disc_edge_mm = 0.25f;  // Width of a disc's soft edge (anti-aliasing within a pass).
+};
+
+class Rasterizer {
+ public:
+  static constexpr float kMaxEdgePx = 24;
+
+  explicit Rasterizer(const Camera& camera);
+
+  // Starts a frame: the accumulated radiance is cleared.
+  void BeginFrame();
+  // Draws one pass: meshes (with their discs) as they are at this pass's time, shifted by
+  // `jitter_px` (sub-pixel sample offset), added to the frame with `weight`. The passes' weights
+  // should sum to 1.
+  void DrawPass(const std::vector<const RenderMesh*>& meshes, const std::vector<RenderDisc>& discs,
+                const RenderLighting& lighting, const Eigen::Vector2f& jitter_px, float weight);
+  // Radiance (CV_32FC1, DN) accumulated since BeginFrame().
+  const cv::Mat& radiance() const { return accumulated_; }
+
+  // Depth only, no jitter: the inverse depth (1/z in the camera, 0 where nothing was drawn) the
+  // visibility of markers is judged against. Kept until the next call.
+  void DrawDepth(const std::vector<const RenderMesh*>& meshes);
+  float InverseDepthAt(int x, int y) const { return depth_[y * width_ + x]; }
+
+  const Camera& camera() const { return camera_; }
+
+ private:
+  // A vertex in the camera frame with its shading, and where it lands on screen.
+  struct Vertex {
+    Eigen::Vector3f point_in_cam;
+    float radiance = 0;  // Shaded skin radiance, DN.
+    float light = 0;     // Light arriving (DN for albedo 1): shades the discs.
+    float specular = 0;  // Specular radiance, DN (also on the discs).
+    float x = 0, y = 0, inverse_depth = 0;
+    bool in_front = false;
+  };
+  // Camera-frame positions, shading (when lighting is given) and screen positions.
+  void ProjectMesh(const RenderMesh& mesh, const RenderLighting* lighting);
+  void RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& c, const int* discs,
+                      int disc_count, bool depth_only, int depth);
+  Vertex Project(const Eigen::Vector3f& point_in_cam) const;
+  void ClearPass();
+
+  Camera camera_;
+  int width_, height_;
+  float fx_, fy_, cx_, cy_, k1_, k2_, p1_, p2_, k3_;
+  Eigen::Matrix3f cam_from_rig_rotation_;
+  Eigen::Vector3f cam_from_rig_translation_;
+  Eigen::Vector2f jitter_{0, 0};
+
+  std::vector<float> depth_;       // Inverse depth of the current pass.
+  std::vector<float> pass_;        // Radiance of the current pass.
+  std::vector<float> background_;  // Per row.
+  cv::Mat accumulated_;
+  std::vector<Vertex> vertices_;  // Projected vertices of the mesh being drawn.
+  std::vector<Eigen::Vector3f> discs_in_cam_;
+  std::vector<float> disc_radius_, disc_albedo_;
+  float disc_edge_mm_ = 0.25f;
+  // Region touched by the current pass (for clearing and accumulation).
+  int min_x_, min_y_, max_x_, max_y_;
+};
+
+}  // namespace facecap
