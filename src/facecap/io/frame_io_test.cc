@@ -6,6 +6,7 @@
 
 #include "facecap/io/frame_sink.h"
 #include "facecap/io/frame_source.h"
+#include "facecap/io/matroska_uids.h"
 #include "facecap/util/error.h"
 
 namespace facecap {
@@ -59,6 +60,31 @@ TEST(FrameIoTest, Ffv1VideoRoundTripIsByteExact) {
   }
   // Going back reopens the video and still gives the same bytes.
   EXPECT_EQ(cv::norm(source->Read(1), frames[1], cv::NORM_INF), 0);
+}
+
+std::string ReadBytes(const fs::path& path) {
+  std::ifstream stream(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(stream), {});
+}
+
+TEST(FrameIoTest, SameFramesGiveTheSameVideoBytes) {
+  const fs::path dir = TestDir("same_bytes");
+  const std::vector<cv::Mat> frames = TestFrames({64, 48}, 3);
+  WriteAll(*OpenVideoSink(dir / "a.mkv", {64, 48}, 30), frames);
+  WriteAll(*OpenVideoSink(dir / "b.mkv", {64, 48}, 30), frames);
+  // FFmpeg would put random segment and track UIDs in each file.
+  EXPECT_TRUE(ReadBytes(dir / "a.mkv") == ReadBytes(dir / "b.mkv"));
+  std::vector<cv::Mat> other = frames;
+  other[2].at<uint8_t>(5, 5) ^= 1;
+  WriteAll(*OpenVideoSink(dir / "c.mkv", {64, 48}, 30), other);
+  EXPECT_FALSE(ReadBytes(dir / "a.mkv") == ReadBytes(dir / "c.mkv"));
+}
+
+TEST(FrameIoTest, MatroskaCrc32IsTheIeeeCrc) {
+  // The standard check value of CRC-32 (IEEE 802.3): "123456789" -> 0xCBF43926.
+  const std::string check = "123456789";
+  EXPECT_EQ(MatroskaCrc32(reinterpret_cast<const uint8_t*>(check.data()), check.size()),
+            0xCBF43926u);
 }
 
 TEST(FrameIoTest, PngFolderRoundTripIsByteExact) {

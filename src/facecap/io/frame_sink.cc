@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "facecap/io/frame_source.h"
+#include "facecap/io/matroska_uids.h"
 #include "facecap/util/atomic_file.h"
 #include "facecap/util/error.h"
 
@@ -55,6 +56,7 @@ class VideoSink final : public FrameSink {
       throw Failure(file_.path().string(), "the video writer produced no file",
                     "check the free disk space");
     }
+    MakeMatroskaUidsDeterministic(file_.temporary_path());
     file_.Commit();
   }
 
