@@ -97,8 +97,9 @@ void Rasterizer::ProjectMesh(const RenderMesh& mesh, const RenderLighting* light
         cam_from_rig_rotation_ * mesh.positions_in_rig[i] + cam_from_rig_translation_;
     Vertex& vertex = vertices_[i];
     vertex = Project(point_in_cam);
-    if (!lighting || !vertex.in_front) continue;
     const Eigen::Vector3f normal = cam_from_rig_rotation_ * mesh.normals_in_rig[i];
+    vertex.normal_in_cam = normal;
+    if (!lighting || !vertex.in_front) continue;
     const float diffuse = std::max(0.0f, normal.dot(to_light));
     const float light =
         lighting->white_dn * (lighting->ambient + (1 - lighting->ambient) * diffuse);
@@ -160,15 +161,40 @@ void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& 
   const float ia = a.inverse_depth, ib = b.inverse_depth, ic = c.inverse_depth;
   const float ra = a.radiance * ia, rb = b.radiance * ib, rc = c.radiance * ic;
   constexpr float kInside = -1e-6f;
+  const float dwc_dx = -dwa_dx - dwb_dx;
+  const float inverse_dwa_dx = dwa_dx != 0 ? 1.0f / dwa_dx : 0.0f;
+  const float inverse_dwb_dx = dwb_dx != 0 ? 1.0f / dwb_dx : 0.0f;
+  const float inverse_dwc_dx = dwc_dx != 0 ? 1.0f / dwc_dx : 0.0f;
 
   for (int y = y0; y <= y1; ++y) {
-    float wa = wa_origin + (y - y0) * dwa_dy;
-    float wb = wb_origin + (y - y0) * dwb_dy;
+    const float wa_row = wa_origin + (y - y0) * dwa_dy;
+    const float wb_row = wb_origin + (y - y0) * dwb_dy;
+    const float wc_row = 1.0f - wa_row - wb_row;
+    // The span of this row inside all three edges, solved from the edge functions instead of
+    // testing every pixel of the bounding box (half of which lies outside a triangle). The span
+    // is widened by 1e-4 px so that a pixel centre on a shared edge is never missed by both.
+    float low = static_cast<float>(x0), high = static_cast<float>(x1);
+    bool empty = false;
+    auto clip = [&](float w_row, float dw_dx, float inverse_dw_dx) {
+      if (dw_dx > 0) {
+        low = std::max(low, x0 + (kInside - w_row) * inverse_dw_dx - 1e-4f);
+      } else if (dw_dx < 0) {
+        high = std::min(high, x0 + (kInside - w_row) * inverse_dw_dx + 1e-4f);
+      } else if (w_row < kInside) {
+        empty = true;
+      }
+    };
+    clip(wa_row, dwa_dx, inverse_dwa_dx);
+    clip(wb_row, dwb_dx, inverse_dwb_dx);
+    clip(wc_row, dwc_dx, inverse_dwc_dx);
+    if (empty || low > high) continue;
+    const int xs = static_cast<int>(std::ceil(low)), xe = static_cast<int>(std::floor(high));
     float* depth_row = depth_.data() + static_cast<size_t>(y) * width_;
     float* pass_row = pass_.data() + static_cast<size_t>(y) * width_;
-    for (int x = x0; x <= x1; ++x, wa += dwa_dx, wb += dwb_dx) {
+    float wa = wa_row + (xs - x0) * dwa_dx;
+    float wb = wb_row + (xs - x0) * dwb_dx;
+    for (int x = xs; x <= xe; ++x, wa += dwa_dx, wb += dwb_dx) {
       const float wc = 1.0f - wa - wb;
-      if (wa < kInside || wb < kInside || wc < kInside) continue;
       const float inverse_depth = wa * ia + wb * ib + wc * ic;
       if (inverse_depth <= depth_row[x]) continue;
       depth_row[x] = inverse_depth;
@@ -197,6 +223,19 @@ void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& 
       pass_row[x] = radiance;
     }
   }
+}
+
+bool Rasterizer::IsFrontFace(const Eigen::Vector3i& triangle) const {
+  const Vertex& a = vertices_[triangle[0]];
+  const Vertex& b = vertices_[triangle[1]];
+  const Vertex& c = vertices_[triangle[2]];
+  if (!a.in_front || !b.in_front || !c.in_front) return false;
+  // A back face: the geometric normal, oriented like the vertex normals (so the mesh's winding
+  // does not matter), points away from the camera at the origin of the camera frame.
+  Eigen::Vector3f normal = (b.point_in_cam - a.point_in_cam).cross(c.point_in_cam - a.point_in_cam);
+  const Eigen::Vector3f vertex_normals = a.normal_in_cam + b.normal_in_cam + c.normal_in_cam;
+  if (normal.dot(vertex_normals) < 0) normal = -normal;
+  return normal.dot(a.point_in_cam) < 0;
 }
 
 void Rasterizer::DrawPass(const std::vector<const RenderMesh*>& meshes,
@@ -231,16 +270,7 @@ void Rasterizer::DrawPass(const std::vector<const RenderMesh*>& meshes,
       const Vertex& a = vertices_[triangle[0]];
       const Vertex& b = vertices_[triangle[1]];
       const Vertex& c = vertices_[triangle[2]];
-      if (!a.in_front || !b.in_front || !c.in_front) continue;
-      // Back faces: the geometric normal, oriented like the vertex normals, points away from
-      // the camera (at the origin of the camera frame).
-      Eigen::Vector3f normal =
-          (b.point_in_cam - a.point_in_cam).cross(c.point_in_cam - a.point_in_cam);
-      const Eigen::Vector3f vertex_normals = mesh->normals_in_rig[triangle[0]] +
-                                             mesh->normals_in_rig[triangle[1]] +
-                                             mesh->normals_in_rig[triangle[2]];
-      if (normal.dot(cam_from_rig_rotation_ * vertex_normals) < 0) normal = -normal;
-      if (normal.dot(a.point_in_cam) >= 0) continue;
+      if (!IsFrontFace(triangle)) continue;
       const int* disc_list = nullptr;
       int disc_count = 0;
       if (has_discs) {
@@ -281,6 +311,7 @@ void Rasterizer::DrawDepth(const std::vector<const RenderMesh*>& meshes) {
   for (const RenderMesh* mesh : meshes) {
     ProjectMesh(*mesh, nullptr);
     for (const Eigen::Vector3i& triangle : mesh->triangles) {
+      if (!IsFrontFace(triangle)) continue;
       RasterTriangle(vertices_[triangle[0]], vertices_[triangle[1]], vertices_[triangle[2]],
                      nullptr, 0, true, 0);
     }

@@ -84,6 +84,7 @@ class Rasterizer {
   // A vertex in the camera frame with its shading, and where it lands on screen.
   struct Vertex {
     Eigen::Vector3f point_in_cam;
+    Eigen::Vector3f normal_in_cam;
     float radiance = 0;  // Shaded skin radiance, DN.
     float light = 0;     // Light arriving (DN for albedo 1): shades the discs.
     float specular = 0;  // Specular radiance, DN (also on the discs).
@@ -96,6 +97,7 @@ class Rasterizer {
                       int disc_count, bool depth_only, int depth);
   Vertex Project(const Eigen::Vector3f& point_in_cam) const;
   void ClearPass();
+  bool IsFrontFace(const Eigen::Vector3i& triangle) const;
 
   Camera camera_;
   int width_, height_;

@@ -51,8 +51,9 @@ cv::Mat Sensor::Expose(const cv::Mat& radiance, SimRandom& random) const {
   cv::Mat signal;
   cv::multiply(radiance, vignetting_gain_, signal);
   if (options_.defocus_sigma_px > 0) {
-    // OpenCV's separable Gaussian (SIMD) is the fastest blur at hand; the kernel covers +-3 sigma.
-    const int radius = std::max(1, static_cast<int>(std::ceil(3 * options_.defocus_sigma_px)));
+    // OpenCV's separable Gaussian (SIMD) is the fastest blur at hand; the kernel covers +-2.5
+    // sigma (99% of the weight).
+    const int radius = std::max(1, static_cast<int>(std::ceil(2.5 * options_.defocus_sigma_px)));
     cv::GaussianBlur(signal, signal, cv::Size(2 * radius + 1, 2 * radius + 1),
                      options_.defocus_sigma_px, options_.defocus_sigma_px, cv::BORDER_REFLECT);
   }

@@ -1,0 +1,482 @@
+#include "facecap/sim/face_take.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "facecap/camera/rig_io.h"
+#include "facecap/io/csv.h"
+#include "facecap/io/frame_sink.h"
+#include "facecap/sim/marker_visibility.h"
+#include "facecap/sim/random.h"
+#include "facecap/sim/test_scene.h"
+#include "facecap/util/atomic_file.h"
+#include "facecap/util/error.h"
+#include "facecap/util/progress.h"
+
+namespace facecap {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr float kSkinAlbedo = 0.55f;
+constexpr float kMarkerAlbedo = 1.0f;
+constexpr float kHairAlbedo = 0.12f;
+constexpr float kTeethAlbedo = 0.95f;
+constexpr float kCavityAlbedo = 0.04f;
+constexpr float kOccluderAlbedo = 0.05f;
+constexpr int kOccluderFrames = 12;  // Within the 5-20 frames of issue 4.
+constexpr int kDarkCameraFrames = 10;
+
+// Van der Corput radical inverse: well spread sub-pixel offsets for any number of passes.
+float RadicalInverse(int index, int base) {
+  float result = 0, scale = 1.0f / base;
+  for (int i = index; i > 0; i /= base, scale /= base) result += scale * (i % base);
+  return result;
+}
+
+Eigen::Vector3f ToFloat(const Eigen::Vector3d& v) { return v.cast<float>(); }
+
+// A rectangle mesh in the face frame facing +z (out of the face).
+RenderMesh FaceFrameRectangle(const Eigen::Vector3d& centre, double half_x, double half_y,
+                              int cells, float albedo, float gloss) {
+  RenderMesh mesh = MakeRectangleMesh(ToFloat(centre), {static_cast<float>(half_x), 0, 0},
+                                      {0, static_cast<float>(half_y), 0}, cells, albedo);
+  mesh.gloss.assign(mesh.positions_in_rig.size(), gloss);
+  return mesh;
+}
+
+const char* EyeStatus(double ratio) {
+  // Paper section 5.2: open >= 0.8, semi-open in [0.6, 0.8), closed < 0.6.
+  if (std::isnan(ratio)) return "unknown";
+  if (ratio >= 0.8) return "open";
+  if (ratio >= 0.6) return "semi-open";
+  return "closed";
+}
+
+}  // namespace
+
+FaceTakeOptions FaceTakeOptions::Stress() {
+  FaceTakeOptions options;
+  options.stress = true;
+  options.passes = 6;
+  options.exposure_s = 0.02;
+  options.sensor.read_noise_dn = 3.0;
+  options.sensor.shot_noise_dn2_per_dn = 0.1;
+  options.sensor.defocus_sigma_px = 1.0;
+  return options;
+}
+
+void FaceTakeOptions::Check() const {
+  if (!(fps > 0 && fps <= 1000)) throw BadInput("--fps", "must be in (0, 1000]");
+  if (frames < 1) throw BadInput("--frames", "must be at least 1");
+  if (passes < 1 || passes > 64) throw BadInput("passes", "must be in [1, 64]");
+  if (!(exposure_s >= 0 && exposure_s <= 1 / fps)) {
+    throw BadInput("exposure_s", "must be in [0, 1/fps]");
+  }
+  sensor.Check();
+}
+
+struct FaceTakeRenderer::State {
+  const Rig& rig;
+  const Performer& performer;
+  FaceTakeOptions options;
+  Performance performance;
+  std::vector<Rasterizer> rasterizers;
+  std::vector<Sensor> sensors;
+  SimRandom random;
+
+  RenderMesh face;  // Triangles, albedo, gloss, discs; positions filled per pass.
+  std::vector<RenderDisc> discs;
+  std::vector<RenderMesh> props_in_face;  // Cavity, teeth: face-frame geometry.
+  std::vector<RenderMesh> props;          // The same, in the rig frame per pass.
+  std::vector<bool> prop_is_lower_teeth;
+  RenderMesh occluder_in_face, occluder;
+  std::vector<int> lower_lip_markers;
+  std::map<int, PerformerShape> shapes;
+  PerformerShape neutral;
+  int occluder_start = -1, dark_start = -1, dark_camera = -1;
+  std::array<std::array<int, 2>, 2> lids{{{-1, -1}, {-1, -1}}};  // [eye][upper, lower]
+  std::array<double, 2> neutral_lid_distance{{0, 0}};
+
+  State(const Rig& rig_in, const Performer& performer_in, const FaceTakeOptions& options_in)
+      : rig(rig_in),
+        performer(performer_in),
+        options(options_in),
+        performance(performer_in, MakePerformanceOptions(options_in)),
+        random(options_in.seed) {}
+
+  static PerformanceOptions MakePerformanceOptions(const FaceTakeOptions& options) {
+    PerformanceOptions performance;
+    performance.fps = options.fps;
+    performance.frames = options.frames;
+    performance.stress = options.stress;
+    performance.target_in_rig = options.target_in_rig;
+    return performance;
+  }
+
+  const PerformerShape& Shape(int frame) {
+    auto found = shapes.find(frame);
+    if (found != shapes.end()) return found->second;
+    while (!shapes.empty() && shapes.begin()->first < frame - 2) shapes.erase(shapes.begin());
+    return shapes.emplace(frame, performer.Deform(performance.ContractionsAt(frame / options.fps)))
+        .first->second;
+  }
+};
+
+FaceTakeRenderer::FaceTakeRenderer(const Rig& rig, const Performer& performer,
+                                   const FaceTakeOptions& options)
+    : state_(std::make_unique<State>(rig, performer, options)) {
+  options.Check();
+  State& s = *state_;
+  for (const Camera& camera : rig.cameras) {
+    s.rasterizers.emplace_back(camera);
+    s.sensors.emplace_back(camera, options.sensor);
+  }
+  s.neutral = performer.Deform(performer.Expression("neutral"));
+  const std::vector<PerformerMarker>& markers = performer.markers();
+
+  // Skin with a faint mottling (a perfectly uniform albedo looks like plastic), eyebrows and
+  // hair in the stress preset, specular skin there too.
+  RenderMesh& face = s.face;
+  face.triangles = performer.triangles();
+  const size_t vertex_count = s.neutral.vertices.size();
+  face.positions_in_rig.resize(vertex_count);
+  face.normals_in_rig.resize(vertex_count);
+  face.albedo.resize(vertex_count);
+  face.gloss.assign(vertex_count, options.stress ? 0.25f : 0.0f);
+  double hairline = -1e9;
+  for (const Eigen::Vector3d& marker : s.neutral.marker_positions)
+    hairline = std::max(hairline, marker.y());
+  hairline += 12;
+  std::map<std::string, std::vector<Eigen::Vector3d>> brows;
+  for (size_t m = 0; m < markers.size(); ++m) {
+    if (markers[m].group.rfind("brow", 0) == 0)
+      brows[markers[m].group].push_back(s.neutral.marker_positions[m]);
+  }
+  for (size_t v = 0; v < vertex_count; ++v) {
+    const Eigen::Vector3d& p = s.neutral.vertices[v];
+    float albedo =
+        kSkinAlbedo * static_cast<float>(1 + 0.04 * std::sin(p.x() / 9) * std::sin(p.y() / 11) +
+                                         0.03 * std::sin(p.z() / 7 + p.x() / 13));
+    if (options.stress) {
+      bool hair = p.y() > hairline || (p.z() < -30 && p.y() > -20);
+      for (auto& [group, points] : brows) {
+        // A brow: a band 4 mm either side of the line through its markers, raised 3 mm.
+        std::sort(points.begin(), points.end(),
+                  [](const auto& a, const auto& b) { return a.x() < b.x(); });
+        for (size_t i = 0; i + 1 < points.size(); ++i) {
+          const Eigen::Vector3d a = points[i] + Eigen::Vector3d(0, 3, 0),
+                                b = points[i + 1] + Eigen::Vector3d(0, 3, 0);
+          const double u = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), -0.2, 1.2);
+          if ((p - (a + u * (b - a))).norm() < 4) hair = true;
+        }
+      }
+      if (hair) {
+        albedo = kHairAlbedo;
+        face.gloss[v] = 0.05f;
+      }
+    }
+    face.albedo[v] = albedo;
+  }
+  s.discs.resize(markers.size());
+  for (size_t m = 0; m < markers.size(); ++m) {
+    s.discs[m].radius_mm = static_cast<float>(markers[m].diameter_mm / 2);
+    s.discs[m].albedo = kMarkerAlbedo;
+    s.discs[m].centre_in_rig = ToFloat(s.neutral.marker_positions[m]);
+  }
+  {
+    RenderMesh neutral_mesh = face;
+    for (size_t v = 0; v < vertex_count; ++v)
+      neutral_mesh.positions_in_rig[v] = ToFloat(s.neutral.vertices[v]);
+    // 2 mm: the skin slides a little under a marker's disc as the face moves.
+    AssignDiscsToTriangles(s.discs, 2.0f, neutral_mesh);
+    face.disc_begin = std::move(neutral_mesh.disc_begin);
+    face.disc_index = std::move(neutral_mesh.disc_index);
+  }
+
+  // The mouth: a dark cavity behind the lips, and in the stress preset the teeth in front of
+  // it, bright blobs that are not markers when the mouth opens. Placed from the mouth markers.
+  std::vector<int> mouth;
+  for (size_t m = 0; m < markers.size(); ++m) {
+    if (markers[m].group == "mouth") mouth.push_back(static_cast<int>(m));
+    if (markers[m].group == "mouth" && markers[m].role.rfind("lower", 0) == 0)
+      s.lower_lip_markers.push_back(static_cast<int>(m));
+  }
+  if (!mouth.empty()) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    double half_width = 0;
+    for (int m : mouth) centre += s.neutral.marker_positions[m];
+    centre /= static_cast<double>(mouth.size());
+    for (int m : mouth)
+      half_width = std::max(half_width, std::abs(s.neutral.marker_positions[m].x() - centre.x()));
+    s.props_in_face.push_back(FaceFrameRectangle(centre + Eigen::Vector3d(0, 0, -14),
+                                                 0.8 * half_width, 14, 6, kCavityAlbedo, 0));
+    s.prop_is_lower_teeth.push_back(false);
+    if (options.stress) {
+      s.props_in_face.push_back(FaceFrameRectangle(centre + Eigen::Vector3d(0, 3.5, -5),
+                                                   0.55 * half_width, 3.2, 8, kTeethAlbedo, 0.6f));
+      s.prop_is_lower_teeth.push_back(false);
+      s.props_in_face.push_back(FaceFrameRectangle(centre + Eigen::Vector3d(0, -3.5, -6),
+                                                   0.5 * half_width, 3.0, 8, kTeethAlbedo, 0.6f));
+      s.prop_is_lower_teeth.push_back(true);
+    }
+    s.props = s.props_in_face;
+  }
+
+  // Eyes: the lid markers and their neutral distance (paper section 5.2).
+  for (size_t m = 0; m < markers.size(); ++m) {
+    const int eye = markers[m].group == "eye_left" ? 0 : markers[m].group == "eye_right" ? 1 : -1;
+    if (eye < 0) continue;
+    if (markers[m].role == "upper_lid") s.lids[eye][0] = static_cast<int>(m);
+    if (markers[m].role == "lower_lid") s.lids[eye][1] = static_cast<int>(m);
+  }
+  for (int eye = 0; eye < 2; ++eye) {
+    if (s.lids[eye][0] >= 0 && s.lids[eye][1] >= 0) {
+      s.neutral_lid_distance[eye] =
+          (s.neutral.marker_positions[s.lids[eye][0]] - s.neutral.marker_positions[s.lids[eye][1]])
+              .norm();
+    }
+  }
+
+  // Stress props: a dark occluder (a hand passing) over the left cheek, one camera dark.
+  const int neutral_frames = 15;
+  if (options.stress && options.frames >= neutral_frames + kOccluderFrames + 2) {
+    s.occluder_start = std::max(neutral_frames + 1, static_cast<int>(options.frames * 0.3));
+    s.occluder_start = std::min(s.occluder_start, options.frames - kOccluderFrames);
+    s.occluder_in_face = FaceFrameRectangle({0, 0, 0}, 28, 20, 4, kOccluderAlbedo, 0);
+    s.occluder = s.occluder_in_face;
+  }
+  if (options.stress && options.frames >= neutral_frames + kDarkCameraFrames + 2) {
+    s.dark_camera = std::min(1, rig.size() - 1);
+    s.dark_start = std::max(neutral_frames + 1, static_cast<int>(options.frames * 0.55));
+    s.dark_start = std::min(s.dark_start, options.frames - kDarkCameraFrames);
+  }
+}
+
+FaceTakeRenderer::~FaceTakeRenderer() = default;
+
+const Performance& FaceTakeRenderer::performance() const { return state_->performance; }
+
+std::vector<PerformanceEvent> FaceTakeRenderer::Events() const {
+  const State& s = *state_;
+  std::vector<PerformanceEvent> events = s.performance.events();
+  if (s.occluder_start >= 0) {
+    events.push_back({s.occluder_start, "occlusion",
+                      "dark occluder in front of the left cheek for " +
+                          std::to_string(kOccluderFrames) + " frames (to frame " +
+                          std::to_string(s.occluder_start + kOccluderFrames - 1) + ")"});
+  }
+  if (s.dark_start >= 0) {
+    events.push_back({s.dark_start, "dark_camera",
+                      "camera " + std::to_string(s.dark_camera) + " black for " +
+                          std::to_string(kDarkCameraFrames) + " frames (to frame " +
+                          std::to_string(s.dark_start + kDarkCameraFrames - 1) + ")"});
+  }
+  std::stable_sort(events.begin(), events.end(),
+                   [](const auto& a, const auto& b) { return a.frame < b.frame; });
+  return events;
+}
+
+FaceTakeRenderer::FrameTruth FaceTakeRenderer::Render(int frame) {
+  State& s = *state_;
+  const double t = frame / s.options.fps;
+  const PerformerShape& current = s.Shape(frame);
+  const PerformerShape& previous = s.Shape(std::max(0, frame - 1));
+  const PerformerShape& next = s.Shape(frame + 1);
+  const bool occluded = s.occluder_start >= 0 && frame >= s.occluder_start &&
+                        frame < s.occluder_start + kOccluderFrames;
+
+  // The scene at time t + delta: the shape interpolated between this frame's and the
+  // neighbouring frame's deformation, the head pose exact.
+  std::vector<const RenderMesh*> meshes;
+  auto set_scene = [&](double delta) {
+    const float alpha = static_cast<float>(std::abs(delta) * s.options.fps);
+    const PerformerShape& other = delta >= 0 ? next : previous;
+    const Rigid3 rig_from_face = s.performance.RigFromFaceAt(t + delta);
+    const Eigen::Matrix3f rotation = rig_from_face.rotation.cast<float>();
+    const Eigen::Vector3f translation = rig_from_face.translation.cast<float>();
+    for (size_t v = 0; v < current.vertices.size(); ++v) {
+      const Eigen::Vector3f p = ToFloat(current.vertices[v]) +
+                                alpha * (ToFloat(other.vertices[v]) - ToFloat(current.vertices[v]));
+      const Eigen::Vector3f n =
+          ToFloat(current.vertex_normals[v]) +
+          alpha * (ToFloat(other.vertex_normals[v]) - ToFloat(current.vertex_normals[v]));
+      s.face.positions_in_rig[v] = rotation * p + translation;
+      s.face.normals_in_rig[v] = (rotation * n).normalized();
+    }
+    for (size_t m = 0; m < s.discs.size(); ++m) {
+      const Eigen::Vector3f p =
+          ToFloat(current.marker_positions[m]) +
+          alpha * (ToFloat(other.marker_positions[m]) - ToFloat(current.marker_positions[m]));
+      s.discs[m].centre_in_rig = rotation * p + translation;
+    }
+    Eigen::Vector3f jaw_drop = Eigen::Vector3f::Zero();
+    for (int m : s.lower_lip_markers) {
+      jaw_drop += 0.8f * ToFloat(current.marker_positions[m] - s.neutral.marker_positions[m]) /
+                  static_cast<float>(s.lower_lip_markers.size());
+    }
+    meshes.assign(1, &s.face);
+    for (size_t i = 0; i < s.props.size(); ++i) {
+      const Eigen::Vector3f shift = s.prop_is_lower_teeth[i] ? jaw_drop : Eigen::Vector3f::Zero();
+      for (size_t v = 0; v < s.props[i].positions_in_rig.size(); ++v) {
+        s.props[i].positions_in_rig[v] =
+            rotation * (s.props_in_face[i].positions_in_rig[v] + shift) + translation;
+        s.props[i].normals_in_rig[v] = rotation * s.props_in_face[i].normals_in_rig[v];
+      }
+      meshes.push_back(&s.props[i]);
+    }
+    if (occluded) {
+      // The occluder sweeps across the left cheek, 60 mm in front of the face.
+      const double progress = (frame - s.occluder_start + delta * s.options.fps) / kOccluderFrames;
+      const Eigen::Vector3f offset(static_cast<float>(60 - 35 * progress), -30, 150);
+      for (size_t v = 0; v < s.occluder.positions_in_rig.size(); ++v) {
+        s.occluder.positions_in_rig[v] =
+            rotation * (s.occluder_in_face.positions_in_rig[v] + offset) + translation;
+        s.occluder.normals_in_rig[v] = rotation * s.occluder_in_face.normals_in_rig[v];
+      }
+      meshes.push_back(&s.occluder);
+    }
+  };
+
+  FrameTruth truth;
+  truth.time_s = t;
+  truth.rig_from_face = s.performance.RigFromFaceAt(t);
+  truth.contractions = s.performance.ContractionsAt(t);
+  for (size_t m = 0; m < current.marker_positions.size(); ++m) {
+    truth.markers_in_rig.push_back(truth.rig_from_face * current.marker_positions[m]);
+    truth.marker_normals_in_rig.push_back(truth.rig_from_face.rotation * current.marker_normals[m]);
+  }
+
+  // Truth visibility from a depth pass at the frame time.
+  set_scene(0);
+  const int cameras = s.rig.size();
+  truth.visible_fraction.assign(cameras, std::vector<double>(s.discs.size(), 0.0));
+  truth.centre_px.assign(cameras, std::vector<Eigen::Vector2d>(s.discs.size()));
+  std::vector<bool> dark(cameras, false);
+  for (int c = 0; c < cameras; ++c) {
+    dark[c] = s.dark_start >= 0 && c == s.dark_camera && frame >= s.dark_start &&
+              frame < s.dark_start + kDarkCameraFrames;
+    s.rasterizers[c].DrawDepth(meshes);
+    for (size_t m = 0; m < s.discs.size(); ++m) {
+      const DiscVisibility visibility =
+          MeasureDiscVisibility(s.rasterizers[c], truth.markers_in_rig[m],
+                                truth.marker_normals_in_rig[m], s.discs[m].radius_mm);
+      truth.visible_fraction[c][m] = dark[c] ? 0.0 : visibility.visible_fraction;
+      truth.centre_px[c][m] = visibility.centre_px;
+    }
+    s.rasterizers[c].BeginFrame();
+  }
+
+  // Passes spread symmetrically over the exposure, so that motion blur is centred on the frame
+  // time the truth refers to.
+  const int passes = s.options.passes;
+  for (int p = 0; p < passes; ++p) {
+    const double delta = ((p + 0.5) / passes - 0.5) * s.options.exposure_s;
+    const Eigen::Vector2f jitter(RadicalInverse(p + 1, 2) - 0.5f, RadicalInverse(p + 1, 3) - 0.5f);
+    set_scene(delta);
+    for (int c = 0; c < cameras; ++c) {
+      if (!dark[c])
+        s.rasterizers[c].DrawPass(meshes, s.discs, s.options.lighting, jitter, 1.0f / passes);
+    }
+  }
+  for (int c = 0; c < cameras; ++c) {
+    SimRandom noise = s.random.Fork(static_cast<uint64_t>(frame) * cameras + c);
+    const cv::Mat radiance = dark[c] ? cv::Mat::zeros(s.rasterizers[c].radiance().size(), CV_32FC1)
+                                     : s.rasterizers[c].radiance();
+    truth.images.push_back(s.sensors[c].Expose(radiance, noise));
+  }
+  return truth;
+}
+
+void WriteFaceTake(const Rig& rig, const Performer& performer, const FaceTakeOptions& options,
+                   const LayoutWriter& write_layout, const fs::path& out) {
+  options.Check();
+  ValidateRig(rig, "simulated rig");
+  EnsureWritableDirectory(out);
+  EnsureWritableDirectory(out / "truth");
+  FaceTakeRenderer renderer(rig, performer, options);
+  const std::vector<PerformerMarker>& markers = performer.markers();
+
+  std::vector<std::unique_ptr<FrameSink>> sinks;
+  for (int c = 0; c < rig.size(); ++c) {
+    const Camera& camera = rig.cameras[c];
+    sinks.push_back(OpenTakeFrameSink(out, c, options.format,
+                                      {camera.image_width, camera.image_height}, options.fps));
+  }
+  const fs::path truth_dir = out / "truth";
+  CsvWriter markers_csv(truth_dir / "markers.csv",
+                        {"frame", "time_s", "marker", "x_mm", "y_mm", "z_mm"});
+  CsvWriter visibility_csv(truth_dir / "visibility.csv", {"frame", "camera", "marker", "visible",
+                                                          "visible_fraction", "u_px", "v_px"});
+  CsvWriter head_csv(truth_dir / "head_pose.csv",
+                     {"frame", "time_s", "rx", "ry", "rz", "tx_mm", "ty_mm", "tz_mm"});
+  std::vector<std::string> muscle_header = {"frame", "time_s"};
+  for (const std::string& name : performer.contraction_names()) muscle_header.push_back(name);
+  CsvWriter muscles_csv(truth_dir / "muscles.csv", muscle_header);
+  CsvWriter eyes_csv(truth_dir / "eyes.csv", {"frame", "time_s", "left_status", "right_status",
+                                              "left_ratio", "right_ratio"});
+
+  std::array<std::array<int, 2>, 2> lids{{{-1, -1}, {-1, -1}}};
+  for (size_t m = 0; m < markers.size(); ++m) {
+    const int eye = markers[m].group == "eye_left" ? 0 : markers[m].group == "eye_right" ? 1 : -1;
+    if (eye >= 0 && markers[m].role == "upper_lid") lids[eye][0] = static_cast<int>(m);
+    if (eye >= 0 && markers[m].role == "lower_lid") lids[eye][1] = static_cast<int>(m);
+  }
+  std::array<double, 2> neutral_distance{{std::nan(""), std::nan("")}};
+
+  std::unique_ptr<ProgressBar> progress;
+  if (options.show_progress)
+    progress = std::make_unique<ProgressBar>("simulate", options.frames, "frame-sets");
+  for (int frame = 0; frame < options.frames; ++frame) {
+    const FaceTakeRenderer::FrameTruth truth = renderer.Render(frame);
+    for (int c = 0; c < rig.size(); ++c) sinks[c]->Write(truth.images[c]);
+    for (size_t m = 0; m < markers.size(); ++m) {
+      const Eigen::Vector3d& p = truth.markers_in_rig[m];
+      markers_csv.AddRow({frame, truth.time_s, markers[m].name, p.x(), p.y(), p.z()});
+    }
+    for (int c = 0; c < rig.size(); ++c) {
+      for (size_t m = 0; m < markers.size(); ++m) {
+        const double fraction = truth.visible_fraction[c][m];
+        visibility_csv.AddRow({frame, c, markers[m].name, fraction >= 0.5, fraction,
+                               truth.centre_px[c][m].x(), truth.centre_px[c][m].y()});
+      }
+    }
+    const Eigen::Vector3d rotation = truth.rig_from_face.RotationVector();
+    const Eigen::Vector3d& translation = truth.rig_from_face.translation;
+    head_csv.AddRow({frame, truth.time_s, rotation.x(), rotation.y(), rotation.z(), translation.x(),
+                     translation.y(), translation.z()});
+    std::vector<CsvField> muscle_row = {frame, truth.time_s};
+    for (int i = 0; i < truth.contractions.size(); ++i)
+      muscle_row.emplace_back(truth.contractions[i]);
+    muscles_csv.AddRow(muscle_row);
+    std::array<double, 2> ratio{{std::nan(""), std::nan("")}};
+    for (int eye = 0; eye < 2; ++eye) {
+      if (lids[eye][0] < 0 || lids[eye][1] < 0) continue;
+      const double distance =
+          (truth.markers_in_rig[lids[eye][0]] - truth.markers_in_rig[lids[eye][1]]).norm();
+      if (frame == 0) neutral_distance[eye] = distance;  // Frame 0 is the neutral face.
+      ratio[eye] = distance / neutral_distance[eye];
+    }
+    eyes_csv.AddRow(
+        {frame, truth.time_s, EyeStatus(ratio[0]), EyeStatus(ratio[1]), ratio[0], ratio[1]});
+    if (progress) progress->Update(frame + 1);
+  }
+  if (progress) progress->Finish();
+  CsvWriter events_csv(truth_dir / "events.csv", {"frame", "event", "detail"});
+  for (const PerformanceEvent& event : renderer.Events()) {
+    if (event.frame < options.frames) events_csv.AddRow({event.frame, event.event, event.detail});
+  }
+  for (auto& sink : sinks) sink->Close();
+  markers_csv.Close();
+  visibility_csv.Close();
+  head_csv.Close();
+  muscles_csv.Close();
+  eyes_csv.Close();
+  events_csv.Close();
+  WriteRig(rig, truth_dir / "rig.yaml");
+  WriteRig(rig, out / "rig.yaml");
+  if (write_layout) write_layout(out / "layout.yaml");
+}
+
+}  // namespace facecap
