@@ -19,6 +19,9 @@ int Run(int argc, const char* const* argv, std::ostream& err) {
 
   AddRigCommand(app);
   AddDemoCommand(app);
+  AddDetectCommand(app);
+  AddBenchCommand(app);
+  AddFaceCommand(app);
   AddSimulateCommand(app);
 
   try {
