@@ -12,6 +12,7 @@ facecap_benchmark(undistort_bench DEPS facecap_camera)
 facecap_benchmark(recon_bench DEPS facecap_recon_testing ${OpenCV_LIBS})
 facecap_benchmark(detect_bench DEPS facecap_detect_baseline facecap_io)
 facecap_benchmark(solver_bench DEPS facecap_face facecap_geometry Ceres::ceres)
+facecap_benchmark(simulate_bench DEPS facecap_sim)
 
 get_property(benchmarks GLOBAL PROPERTY FACECAP_BENCHMARKS)
 add_custom_target(run_benchmarks DEPENDS ${benchmarks})

@@ -1,6 +1,7 @@
 // facecap simulate: synthetic takes with ground truth (issue 4). The calibration preset renders
 // a board through many poses; the face presets render the marker-carrying face performing.
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -8,6 +9,8 @@
 #include "facecap/camera/rig_io.h"
 #include "facecap/camera/standard_rigs.h"
 #include "facecap/sim/calibration_take.h"
+#include "facecap/sim/face_performer.h"
+#include "facecap/sim/face_take.h"
 #include "facecap/util/error.h"
 
 namespace facecap::app {
@@ -23,6 +26,7 @@ struct SimulateArguments {
   uint64_t seed = 1;
   std::string format;
   std::string face;
+  std::string face_obj;
   std::string board = "checkerboard:9x6:25";
   int views = 24;
   std::string out;
@@ -69,8 +73,25 @@ void RunSimulate(const SimulateArguments& args) {
               << " board views seen by " << rig.size() << " cameras to " << args.out << "\n";
     return;
   }
-  throw BadInput("--preset '" + args.preset + "'", "unknown preset",
-                 "use standard, stress or calibration");
+  if (args.preset != "standard" && args.preset != "stress") {
+    throw BadInput("--preset '" + args.preset + "'", "unknown preset",
+                   "use standard, stress or calibration");
+  }
+  FaceTakeOptions options = args.preset == "stress" ? FaceTakeOptions::Stress() : FaceTakeOptions();
+  options.fps = args.fps;
+  options.frames = args.frames;
+  options.seed = args.seed;
+  options.format = ParseFrameFormat(args.format.empty() ? "mkv" : args.format);
+  options.target_in_rig = StandardRigTargetInRig(rig, rig_options);
+  // At low frame rates the exposure cannot exceed the frame time.
+  options.exposure_s = std::min(options.exposure_s, 1.0 / options.fps);
+  const FacePerformer performer(LoadSimulatedFace(args.face, args.face_obj));
+  WriteFaceTake(
+      rig, performer, options,
+      [&performer](const std::filesystem::path& path) { performer.WriteLayout(path); }, args.out);
+  std::cout << "facecap simulate: wrote a " << args.preset << " take of " << args.frames
+            << " frame-sets from " << rig.size() << " cameras, " << performer.markers().size()
+            << " markers, to " << args.out << "\n";
 }
 
 }  // namespace
@@ -93,7 +114,10 @@ void AddSimulateCommand(CLI::App& app) {
   simulate->add_option("--format", args->format,
                        "mkv (one FFV1 video per camera) or png (image folders); default mkv, "
                        "png for the calibration preset");
-  simulate->add_option("--face", args->face, "face rig file (bring your own head and layout)");
+  simulate->add_option("--face", args->face,
+                       "face rig (YAML: muscles and markers); default: the built-in face");
+  simulate->add_option("--face-obj", args->face_obj,
+                       "head mesh (OBJ) for --face; default: the built-in head");
   simulate
       ->add_option("--board", args->board,
                    "calibration board: checkerboard:COLSxROWS:SQUARE_MM or "

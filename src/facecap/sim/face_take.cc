@@ -59,7 +59,7 @@ const char* EyeStatus(double ratio) {
 FaceTakeOptions FaceTakeOptions::Stress() {
   FaceTakeOptions options;
   options.stress = true;
-  options.passes = 6;
+  options.passes = 5;
   options.exposure_s = 0.02;
   options.sensor.read_noise_dn = 3.0;
   options.sensor.shot_noise_dn2_per_dn = 0.1;
@@ -70,7 +70,10 @@ FaceTakeOptions FaceTakeOptions::Stress() {
 void FaceTakeOptions::Check() const {
   if (!(fps > 0 && fps <= 1000)) throw BadInput("--fps", "must be in (0, 1000]");
   if (frames < 1) throw BadInput("--frames", "must be at least 1");
-  if (passes < 1 || passes > 64) throw BadInput("passes", "must be in [1, 64]");
+  // Odd: the middle pass lies at the frame time, unjittered, and gives the truth visibility.
+  if (passes < 1 || passes > 63 || passes % 2 == 0) {
+    throw BadInput("passes", "must be odd and in [1, 63]");
+  }
   if (!(exposure_s >= 0 && exposure_s <= 1 / fps)) {
     throw BadInput("exposure_s", "must be in [0, 1/fps]");
   }
@@ -348,8 +351,9 @@ FaceTakeRenderer::FrameTruth FaceTakeRenderer::Render(int frame) {
     truth.marker_normals_in_rig.push_back(truth.rig_from_face.rotation * current.marker_normals[m]);
   }
 
-  // Truth visibility from a depth pass at the frame time.
-  set_scene(0);
+  // Passes spread symmetrically over the exposure, so that motion blur is centred on the frame
+  // time the truth refers to. The middle pass (at the frame time, unjittered) goes first: the
+  // truth visibility is read from its depth buffer.
   const int cameras = s.rig.size();
   truth.visible_fraction.assign(cameras, std::vector<double>(s.discs.size(), 0.0));
   truth.centre_px.assign(cameras, std::vector<Eigen::Vector2d>(s.discs.size()));
@@ -357,27 +361,28 @@ FaceTakeRenderer::FrameTruth FaceTakeRenderer::Render(int frame) {
   for (int c = 0; c < cameras; ++c) {
     dark[c] = s.dark_start >= 0 && c == s.dark_camera && frame >= s.dark_start &&
               frame < s.dark_start + kDarkCameraFrames;
-    s.rasterizers[c].DrawDepth(meshes);
-    for (size_t m = 0; m < s.discs.size(); ++m) {
-      const DiscVisibility visibility =
-          MeasureDiscVisibility(s.rasterizers[c], truth.markers_in_rig[m],
-                                truth.marker_normals_in_rig[m], s.discs[m].radius_mm);
-      truth.visible_fraction[c][m] = dark[c] ? 0.0 : visibility.visible_fraction;
-      truth.centre_px[c][m] = visibility.centre_px;
-    }
     s.rasterizers[c].BeginFrame();
   }
-
-  // Passes spread symmetrically over the exposure, so that motion blur is centred on the frame
-  // time the truth refers to.
   const int passes = s.options.passes;
-  for (int p = 0; p < passes; ++p) {
+  for (int k = 0; k < passes; ++k) {
+    const int p = (k + passes / 2) % passes;  // The middle pass first.
     const double delta = ((p + 0.5) / passes - 0.5) * s.options.exposure_s;
-    const Eigen::Vector2f jitter(RadicalInverse(p + 1, 2) - 0.5f, RadicalInverse(p + 1, 3) - 0.5f);
+    const Eigen::Vector2f jitter =
+        k == 0 ? Eigen::Vector2f::Zero()
+               : Eigen::Vector2f(RadicalInverse(k, 2) - 0.5f, RadicalInverse(k, 3) - 0.5f);
     set_scene(delta);
     for (int c = 0; c < cameras; ++c) {
-      if (!dark[c])
+      if (!dark[c]) {
         s.rasterizers[c].DrawPass(meshes, s.discs, s.options.lighting, jitter, 1.0f / passes);
+      }
+      if (k != 0) continue;
+      for (size_t m = 0; m < s.discs.size(); ++m) {
+        const DiscVisibility visibility =
+            MeasureDiscVisibility(s.rasterizers[c], truth.markers_in_rig[m],
+                                  truth.marker_normals_in_rig[m], s.discs[m].radius_mm);
+        truth.visible_fraction[c][m] = dark[c] ? 0.0 : visibility.visible_fraction;
+        truth.centre_px[c][m] = visibility.centre_px;
+      }
     }
   }
   for (int c = 0; c < cameras; ++c) {

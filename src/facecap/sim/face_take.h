@@ -15,9 +15,10 @@
 //   events.csv      frame,event,detail
 //   rig.yaml        the rig rendered
 //
-// Image formation per frame and camera: a depth pass at the frame time for the truth
-// visibility, then `passes` jittered passes spread over the exposure (anti-aliasing and motion
-// blur), then the sensor (vignetting, defocus, shot and read noise, 8 bits).
+// Image formation per frame and camera: `passes` passes spread over the exposure with sub-pixel
+// jitter (anti-aliasing and motion blur); the middle one, at the frame time and unjittered, also
+// gives the truth visibility from its depth buffer; then the sensor (vignetting, defocus, shot and
+// read noise, 8 bits).
 
 #include <cstdint>
 #include <filesystem>
@@ -39,8 +40,9 @@ struct FaceTakeOptions {
   uint64_t seed = 1;
   FrameFormat format = FrameFormat::kVideo;
   Eigen::Vector3d target_in_rig = Eigen::Vector3d(200, 0, 800);
-  // Passes per image (sub-pixel jitter and sub-frame time) and the exposure they spread over.
-  int passes = 4;
+  // Passes per image (sub-pixel jitter and sub-frame time; odd) and the exposure they spread
+  // over. Three passes with the defocus blur hide the staircase of edges.
+  int passes = 3;
   double exposure_s = 0.008;
   SensorOptions sensor;
   RenderLighting lighting;

@@ -16,7 +16,7 @@ struct DiscVisibility {
   bool centre_in_front = false;
 };
 
-// `rasterizer` must hold the depth of the scene the disc lies in (Rasterizer::DrawDepth) for
+// `rasterizer` must hold the depth of the scene the disc lies in (its last pass, unjittered) for
 // its camera. The disc is sampled at 48 points of equal area.
 DiscVisibility MeasureDiscVisibility(const Rasterizer& rasterizer,
                                      const Eigen::Vector3d& centre_in_rig,

@@ -117,7 +117,7 @@ void Rasterizer::ProjectMesh(const RenderMesh& mesh, const RenderLighting* light
 }
 
 void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& c, const int* discs,
-                                int disc_count, bool depth_only, int depth) {
+                                int disc_count, int depth) {
   if (!a.in_front || !b.in_front || !c.in_front) return;
   const float min_xf = std::min({a.x, b.x, c.x}), max_xf = std::max({a.x, b.x, c.x});
   const float min_yf = std::min({a.y, b.y, c.y}), max_yf = std::max({a.y, b.y, c.y});
@@ -133,10 +133,10 @@ void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& 
       return m;
     };
     const Vertex ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-    RasterTriangle(a, ab, ca, discs, disc_count, depth_only, depth + 1);
-    RasterTriangle(ab, b, bc, discs, disc_count, depth_only, depth + 1);
-    RasterTriangle(ca, bc, c, discs, disc_count, depth_only, depth + 1);
-    RasterTriangle(ab, bc, ca, discs, disc_count, depth_only, depth + 1);
+    RasterTriangle(a, ab, ca, discs, disc_count, depth + 1);
+    RasterTriangle(ab, b, bc, discs, disc_count, depth + 1);
+    RasterTriangle(ca, bc, c, discs, disc_count, depth + 1);
+    RasterTriangle(ab, bc, ca, discs, disc_count, depth + 1);
     return;
   }
   const float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
@@ -198,7 +198,6 @@ void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& 
       const float inverse_depth = wa * ia + wb * ib + wc * ic;
       if (inverse_depth <= depth_row[x]) continue;
       depth_row[x] = inverse_depth;
-      if (depth_only) continue;
       const float z = 1.0f / inverse_depth;
       float radiance = (wa * ra + wb * rb + wc * rc) * z;
       if (disc_count > 0) {
@@ -208,7 +207,11 @@ void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& 
                                       (wc * ic) * z * c.point_in_cam;
         for (int k = 0; k < disc_count; ++k) {
           const int d = discs[k];
-          const float distance = (point - discs_in_cam_[d]).norm();
+          // Most fragments of a triangle near a disc lie outside it: compare squares first.
+          const float reach = disc_radius_[d] + 0.5f * disc_edge_mm_;
+          const float distance2 = (point - discs_in_cam_[d]).squaredNorm();
+          if (distance2 >= reach * reach) continue;
+          const float distance = std::sqrt(distance2);
           const float coverage =
               std::clamp((disc_radius_[d] - distance) / disc_edge_mm_ + 0.5f, 0.0f, 1.0f);
           if (coverage > 0) {
@@ -248,7 +251,17 @@ void Rasterizer::DrawPass(const std::vector<const RenderMesh*>& meshes,
         lighting.background_top_dn + (lighting.background_bottom_dn - lighting.background_top_dn) *
                                          static_cast<float>(y) / std::max(1, height_ - 1);
   }
-  // The whole pass buffer starts as the background; afterwards only the region drawn is reset.
+  // Outside the region the last pass drew, the buffers still hold the background and no depth:
+  // only that region is reset, unless the background changed.
+  if (lighting.background_top_dn != filled_background_top_ ||
+      lighting.background_bottom_dn != filled_background_bottom_) {
+    min_x_ = 0;
+    min_y_ = 0;
+    max_x_ = width_ - 1;
+    max_y_ = height_ - 1;
+    filled_background_top_ = lighting.background_top_dn;
+    filled_background_bottom_ = lighting.background_bottom_dn;
+  }
   ClearPass();
   discs_in_cam_.resize(discs.size());
   disc_radius_.resize(discs.size());
@@ -277,7 +290,7 @@ void Rasterizer::DrawPass(const std::vector<const RenderMesh*>& meshes,
         disc_list = mesh->disc_index.data() + mesh->disc_begin[t];
         disc_count = mesh->disc_begin[t + 1] - mesh->disc_begin[t];
       }
-      RasterTriangle(a, b, c, disc_list, disc_count, false, 0);
+      RasterTriangle(a, b, c, disc_list, disc_count, 0);
     }
   }
   // Accumulate: the frame starts at zero, every pass adds weight * (its radiance).
@@ -301,25 +314,6 @@ void Rasterizer::ClearPass() {
     std::fill(pass_row + min_x_, pass_row + max_x_ + 1, background_[y]);
     std::fill(depth_row + min_x_, depth_row + max_x_ + 1, 0.0f);
   }
-}
-
-void Rasterizer::DrawDepth(const std::vector<const RenderMesh*>& meshes) {
-  jitter_ = Eigen::Vector2f::Zero();
-  // The visibility depth must be valid everywhere: clear it whole, and leave the pass buffers
-  // marked as touched everywhere so that the next pass clears them whole too.
-  std::fill(depth_.begin(), depth_.end(), 0.0f);
-  for (const RenderMesh* mesh : meshes) {
-    ProjectMesh(*mesh, nullptr);
-    for (const Eigen::Vector3i& triangle : mesh->triangles) {
-      if (!IsFrontFace(triangle)) continue;
-      RasterTriangle(vertices_[triangle[0]], vertices_[triangle[1]], vertices_[triangle[2]],
-                     nullptr, 0, true, 0);
-    }
-  }
-  min_x_ = 0;
-  min_y_ = 0;
-  max_x_ = width_ - 1;
-  max_y_ = height_ - 1;
 }
 
 }  // namespace facecap

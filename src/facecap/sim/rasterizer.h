@@ -73,9 +73,8 @@ class Rasterizer {
   // Radiance (CV_32FC1, DN) accumulated since BeginFrame().
   const cv::Mat& radiance() const { return accumulated_; }
 
-  // Depth only, no jitter: the inverse depth (1/z in the camera, 0 where nothing was drawn) the
-  // visibility of markers is judged against. Kept until the next call.
-  void DrawDepth(const std::vector<const RenderMesh*>& meshes);
+  // Inverse depth (1/z in the camera, 0 where nothing was drawn) of the last pass drawn, kept
+  // until the next pass: with zero jitter, what marker visibility is judged against.
   float InverseDepthAt(int x, int y) const { return depth_[y * width_ + x]; }
 
   const Camera& camera() const { return camera_; }
@@ -94,7 +93,7 @@ class Rasterizer {
   // Camera-frame positions, shading (when lighting is given) and screen positions.
   void ProjectMesh(const RenderMesh& mesh, const RenderLighting* lighting);
   void RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& c, const int* discs,
-                      int disc_count, bool depth_only, int depth);
+                      int disc_count, int depth);
   Vertex Project(const Eigen::Vector3f& point_in_cam) const;
   void ClearPass();
   bool IsFrontFace(const Eigen::Vector3i& triangle) const;
@@ -114,6 +113,8 @@ class Rasterizer {
   std::vector<Eigen::Vector3f> discs_in_cam_;
   std::vector<float> disc_radius_, disc_albedo_;
   float disc_edge_mm_ = 0.25f;
+  // Background the pass buffer was last filled with outside the drawn region.
+  float filled_background_top_ = -1, filled_background_bottom_ = -1;
   // Region touched by the current pass (for clearing and accumulation).
   int min_x_, min_y_, max_x_, max_y_;
 };
