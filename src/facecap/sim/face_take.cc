@@ -217,10 +217,10 @@ FaceTakeRenderer::FaceTakeRenderer(const Rig& rig, const Performer& performer,
                                                  0.8 * half_width, 14, 6, kCavityAlbedo, 0));
     s.prop_is_lower_teeth.push_back(false);
     if (options.stress) {
-      s.props_in_face.push_back(FaceFrameRectangle(centre + Eigen::Vector3d(0, 3.5, -5),
+      s.props_in_face.push_back(FaceFrameRectangle(centre + Eigen::Vector3d(0, 3.0, -3.5),
                                                    0.55 * half_width, 3.2, 8, kTeethAlbedo, 0.6f));
       s.prop_is_lower_teeth.push_back(false);
-      s.props_in_face.push_back(FaceFrameRectangle(centre + Eigen::Vector3d(0, -3.5, -6),
+      s.props_in_face.push_back(FaceFrameRectangle(centre + Eigen::Vector3d(0, -3.0, -4.5),
                                                    0.5 * half_width, 3.0, 8, kTeethAlbedo, 0.6f));
       s.prop_is_lower_teeth.push_back(true);
     }
@@ -330,9 +330,9 @@ FaceTakeRenderer::FrameTruth FaceTakeRenderer::Render(int frame) {
       meshes.push_back(&s.props[i]);
     }
     if (occluded) {
-      // The occluder sweeps across the left cheek, 60 mm in front of the face.
+      // The occluder sweeps across the left cheek, some 50 mm in front of the skin.
       const double progress = (frame - s.occluder_start + delta * s.options.fps) / kOccluderFrames;
-      const Eigen::Vector3f offset(static_cast<float>(60 - 35 * progress), -30, 150);
+      const Eigen::Vector3f offset(static_cast<float>(45 - 40 * progress), -25, 125);
       for (size_t v = 0; v < s.occluder.positions_in_rig.size(); ++v) {
         s.occluder.positions_in_rig[v] =
             rotation * (s.occluder_in_face.positions_in_rig[v] + offset) + translation;

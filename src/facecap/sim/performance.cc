@@ -105,7 +105,9 @@ Eigen::VectorXd Performance::ContractionsAt(double t) const {
     const double syllable = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * 4.1 * (t - talk_start_s_));
     const double loudness =
         0.35 + 0.25 * std::sin(2 * std::numbers::pi * 0.7 * (t - talk_start_s_));
-    c[mouth_open_] += Envelope(t, talk_start_s_, talk_end_s_ + 0.5) * syllable * loudness;
+    // The stress preset talks with a wide-open mouth, so that the teeth show.
+    const double scale = options_.stress ? 1.6 : 1.0;
+    c[mouth_open_] += scale * Envelope(t, talk_start_s_, talk_end_s_ + 0.5) * syllable * loudness;
   }
   if (eyelid_left_ >= 0) {
     for (double start : blink_starts_s_) {
