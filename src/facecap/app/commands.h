@@ -14,5 +14,6 @@ void AddDetectCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 void AddFaceCommand(CLI::App& app);
 void AddCalibrateCommand(CLI::App& app);
+void AddSimulateCommand(CLI::App& app);
 
 }  // namespace facecap::app

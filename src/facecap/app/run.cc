@@ -23,6 +23,7 @@ int Run(int argc, const char* const* argv, std::ostream& err) {
   AddBenchCommand(app);
   AddFaceCommand(app);
   AddCalibrateCommand(app);
+  AddSimulateCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -19,7 +19,7 @@ add_custom_command(
   COMMENT "Embedding the web pages"
   VERBATIM)
 
-facecap_library(io SOURCES csv.cc frame_source.cc frame_sink.cc take_reader.cc
+facecap_library(io SOURCES csv.cc frame_source.cc frame_sink.cc matroska_uids.cc take_folder.cc take_reader.cc
                 marker_trajectories.cc c3d.cc trc.cc animated_glb.cc base64.cc page_template.cc
                 viewer_page.cc report_page.cc
                 ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
