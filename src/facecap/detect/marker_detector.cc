@@ -1,6 +1,7 @@
 #include "facecap/detect/marker_detector.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -66,20 +67,65 @@ void Unite(std::vector<int>& parent, int a, int b) {
   }
 }
 
-// Appends the runs of non-zero bytes of `row[0, width)` to `runs`. Skips eight bytes at a time
-// over the long stretches of background (and of foreground) that make up most of a row.
-void ExtractRuns(const uint8_t* row, int width, std::vector<Run>& runs) {
-  constexpr uint64_t kAllOnes = 0x0101010101010101ull;
-  int x = 0;
-  while (x < width) {
-    uint64_t word;
-    while (x + 8 <= width && (std::memcpy(&word, row + x, 8), word == 0)) x += 8;
-    while (x < width && row[x] == 0) ++x;
-    if (x >= width) break;
-    const int start = x;
-    while (x + 8 <= width && (std::memcpy(&word, row + x, 8), word == kAllOnes)) x += 8;
-    while (x < width && row[x] != 0) ++x;
-    runs.push_back({start, x});
+// Masks are bit rows: pixel i of a row is bit (i & 63) of word (i >> 6), bits past the row's
+// end zero. A 3x3 dilation or erosion is then a few word operations per 64 pixels, and a
+// window's masks fit in a handful of words a row. Every row has at least one word of padding
+// beyond its last pixel, so that 64 bits can be read from any pixel of it.
+int RowWords(int pixels) { return pixels / 64 + 2; }
+
+uint64_t LowBits(int n) { return n >= 64 ? ~uint64_t{0} : (uint64_t{1} << n) - 1; }
+
+// Clears the bits of row[0, words) at and after pixel n.
+void ClearTail(uint64_t* row, int words, int n) {
+  const int q = n >> 6;
+  if (q >= words) return;
+  row[q] &= LowBits(n & 63);
+  for (int k = q + 1; k < words; ++k) row[k] = 0;
+}
+
+// The 64 pixels from `pos` on.
+uint64_t Read64(const uint64_t* row, int pos) {
+  const int q = pos >> 6, r = pos & 63;
+  return r == 0 ? row[q] : (row[q] >> r) | (row[q + 1] << (64 - r));
+}
+
+void SetBits(uint64_t* row, int x0, int x1) {
+  for (int x = x0; x < x1;) {
+    const int q = x >> 6, r = x & 63, n = std::min(64 - r, x1 - x);
+    row[q] |= LowBits(n) << r;
+    x += n;
+  }
+}
+
+// The first pixel in [from, n) whose bit equals `value`, else n.
+int FindBit(const uint64_t* row, int n, int from, bool value) {
+  if (from >= n) return n;
+  int q = from >> 6;
+  uint64_t word = (value ? row[q] : ~row[q]) & (~uint64_t{0} << (from & 63));
+  while (word == 0) {
+    if (++q * 64 >= n) return n;
+    word = value ? row[q] : ~row[q];
+  }
+  return std::min(q * 64 + std::countr_zero(word), n);
+}
+
+// Appends the runs of set bits of a row of `n` pixels to `runs`.
+void ExtractRuns(const uint64_t* row, int n, std::vector<Run>& runs) {
+  for (int x = FindBit(row, n, 0, true); x < n;) {
+    const int end = FindBit(row, n, x, false);
+    runs.push_back({x, end});
+    x = FindBit(row, n, end, true);
+  }
+}
+
+// Packs n bytes of 0 or 1 (readable up to the next multiple of 8, zero there) into a bit row.
+void PackRow(const uint8_t* bytes, int n, uint64_t* row, int words) {
+  std::fill(row, row + words, 0);
+  for (int i = 0; i < n; i += 8) {
+    uint64_t eight;
+    std::memcpy(&eight, bytes + i, 8);
+    // Byte k (0 or 1) lands on bit 56 + k of the product: the eight bytes become one.
+    row[i >> 6] |= ((eight * 0x0102040810204080ull) >> 56) << (i & 63);
   }
 }
 
@@ -117,12 +163,15 @@ void MarkerDetectorOptions::Check() const {
 struct MarkerDetector::Scratch {
   cv::Mat grey;  // The grey conversion of a colour input.
 
-  // Rows of the three masks, each over its own rect: edges over rect + 2, dilated over rect + 1,
-  // closed over rect (the closing of a pixel depends on the edges within 2 pixels of it).
-  std::vector<uint8_t> edge, dilated, closed;
+  // Bit rows of the three masks, each over its own rect: edges over rect + 2, dilated over
+  // rect + 1, closed over rect (the closing of a pixel depends on the edges within 2 pixels of
+  // it). All three with `stride` words a row.
+  std::vector<uint64_t> edge, dilated, closed;
+  int stride = 0;
   std::vector<int16_t> smooth, diff;  // One row of the separable Sobel.
   std::vector<uint16_t> magnitude;    // One row of |gx| + |gy|.
-  std::vector<uint8_t> or_row;
+  std::vector<uint8_t> edge_bytes;    // One row of edge decisions, a byte each.
+  std::vector<uint64_t> or_row;
   std::vector<uint32_t> histogram;
 
   std::vector<Run> fg_runs, bg_runs, filled_runs;
@@ -133,7 +182,8 @@ struct MarkerDetector::Scratch {
   std::vector<int> root_component;
   std::vector<Component> components;
 
-  std::vector<uint8_t> mask_self, mask_other, mask_grown, mask_outer, mask_near_other, mask_tmp;
+  // Bit masks over a measured region's patch (MeasureComponent).
+  std::vector<uint64_t> mask_self, mask_other, mask_grown, mask_outer, mask_near_other, mask_tmp;
 };
 
 namespace {
@@ -173,8 +223,9 @@ void EnsureRowBuffers(MarkerDetector::Scratch& s, int width) {
     s.smooth.resize(width + 8);
     s.diff.resize(width + 8);
     s.magnitude.resize(width + 8);
-    s.or_row.resize(width + 8);
+    s.edge_bytes.resize(width + 8);
   }
+  if (static_cast<int>(s.or_row.size()) < RowWords(width)) s.or_row.resize(RowWords(width));
 }
 
 // Median-based automatic threshold over the interior pixels of `rects` (see
@@ -204,10 +255,11 @@ int AutomaticThreshold(const cv::Mat& grey, const std::vector<PixelRect>& rects,
   return std::clamp(threshold, options.automatic_min_threshold, options.automatic_max_threshold);
 }
 
-// The closed edge mask over `rect`, in s.closed (rect.width() bytes a row). Exactly the
-// full-image result restricted to `rect`: edges are computed over rect + 2 from the real image
-// around it, the image's outermost pixels have no gradient (no edge), and pixels outside the
-// image take no part in the closing (ignored by the dilation and by the erosion).
+// The closed edge mask over `rect`, in s.closed (bit rows of rect.width() pixels, s.stride words
+// apart). Exactly the full-image result restricted to `rect`: edges are computed over rect + 2
+// from the real image around it, the image's outermost pixels have no gradient (no edge), and
+// pixels outside the image take no part in the closing (ignored by the dilation and by the
+// erosion). One pass per row fuses the Sobel, the threshold and the packing into bits.
 void ClosedEdgeMask(const cv::Mat& grey, const PixelRect& rect, int threshold, bool close_gaps,
                     MarkerDetector::Scratch& s) {
   const int width = grey.cols, height = grey.rows;
@@ -215,55 +267,65 @@ void ClosedEdgeMask(const cv::Mat& grey, const PixelRect& rect, int threshold, b
   const int margin = close_gaps ? 2 : 0;
   const int ew = w + 2 * margin, eh = h + 2 * margin;
   const int ex0 = rect.x0 - margin, ey0 = rect.y0 - margin;
+  const int stride = RowWords(ew);
+  s.stride = stride;
   EnsureRowBuffers(s, ew);
-  uint8_t* edge;
-  if (close_gaps) {
-    s.edge.assign(static_cast<size_t>(ew) * eh, 0);
-    edge = s.edge.data();
-  } else {
-    s.closed.assign(static_cast<size_t>(w) * h, 0);
-    edge = s.closed.data();
-  }
+  std::vector<uint64_t>& edge_rows = close_gaps ? s.edge : s.closed;
+  edge_rows.assign(static_cast<size_t>(stride) * eh, 0);
   // Edges where the Sobel is defined: 1 <= x <= width - 2, 1 <= y <= height - 2.
   const int xa = std::max(ex0, 1), xb = std::min(ex0 + ew, width - 1);
   if (xb > xa) {
+    uint8_t* bytes = s.edge_bytes.data();
+    std::memset(bytes, 0, ew + 8);
     for (int y = std::max(ey0, 1); y < std::min(ey0 + eh, height - 1); ++y) {
       SobelMagnitudeRow(grey, y, xa, xb, s);
-      ThresholdRow(s.magnitude.data(), xb - xa, threshold,
-                   edge + static_cast<size_t>(y - ey0) * ew + (xa - ex0));
+      ThresholdRow(s.magnitude.data(), xb - xa, threshold, bytes + (xa - ex0));
+      PackRow(bytes, ew, edge_rows.data() + static_cast<size_t>(y - ey0) * stride, stride);
     }
   }
   if (!close_gaps) return;
 
-  // Dilation over rect + 1: out-of-image edges are 0 already; out-of-image results are set to 1,
-  // the neutral value of the erosion that follows.
+  // Dilation over rect + 1 (pixel i of a dilated row is pixel i + 1 of an edge row, with its
+  // neighbours i and i + 2): out-of-image edges are 0 already; out-of-image results are set to
+  // 1, the neutral value of the erosion that follows.
   const int dw = w + 2, dh = h + 2, dx0 = rect.x0 - 1, dy0 = rect.y0 - 1;
-  s.dilated.resize(static_cast<size_t>(dw) * dh);
-  uint8_t* or_row = s.or_row.data();
+  s.dilated.resize(static_cast<size_t>(stride) * dh);
+  uint64_t* column_or = s.or_row.data();
   for (int j = 0; j < dh; ++j) {
-    uint8_t* out = s.dilated.data() + static_cast<size_t>(j) * dw;
+    uint64_t* out = s.dilated.data() + static_cast<size_t>(j) * stride;
     const int y = dy0 + j;
     if (y < 0 || y >= height) {
-      std::memset(out, 1, dw);
+      std::fill(out, out + stride, ~uint64_t{0});
+      ClearTail(out, stride, dw);
       continue;
     }
-    const uint8_t* e0 = edge + static_cast<size_t>(j) * ew;
-    const uint8_t* e1 = e0 + ew;
-    const uint8_t* e2 = e1 + ew;
-    for (int i = 0; i < ew; ++i) or_row[i] = e0[i] | e1[i] | e2[i];
-    for (int i = 0; i < dw; ++i) out[i] = or_row[i] | or_row[i + 1] | or_row[i + 2];
-    if (dx0 < 0) out[0] = 1;
-    if (dx0 + dw > width) out[dw - 1] = 1;
+    const uint64_t* e0 = s.edge.data() + static_cast<size_t>(j) * stride;
+    const uint64_t* e1 = e0 + stride;
+    const uint64_t* e2 = e1 + stride;
+    for (int q = 0; q < stride; ++q) column_or[q] = e0[q] | e1[q] | e2[q];
+    for (int q = 0; q + 1 < stride; ++q) {
+      const uint64_t a = column_or[q], b = column_or[q + 1];
+      out[q] = a | (a >> 1 | b << 63) | (a >> 2 | b << 62);
+    }
+    out[stride - 1] = 0;
+    ClearTail(out, stride, dw);
+    if (dx0 < 0) out[0] |= 1;
+    if (dx0 + dw > width) out[(dw - 1) >> 6] |= uint64_t{1} << ((dw - 1) & 63);
   }
   // Erosion over rect.
-  s.closed.resize(static_cast<size_t>(w) * h);
+  s.closed.resize(static_cast<size_t>(stride) * h);
   for (int j = 0; j < h; ++j) {
-    const uint8_t* d0 = s.dilated.data() + static_cast<size_t>(j) * dw;
-    const uint8_t* d1 = d0 + dw;
-    const uint8_t* d2 = d1 + dw;
-    uint8_t* out = s.closed.data() + static_cast<size_t>(j) * w;
-    for (int i = 0; i < dw; ++i) or_row[i] = d0[i] & d1[i] & d2[i];
-    for (int i = 0; i < w; ++i) out[i] = or_row[i] & or_row[i + 1] & or_row[i + 2];
+    const uint64_t* d0 = s.dilated.data() + static_cast<size_t>(j) * stride;
+    const uint64_t* d1 = d0 + stride;
+    const uint64_t* d2 = d1 + stride;
+    uint64_t* out = s.closed.data() + static_cast<size_t>(j) * stride;
+    for (int q = 0; q < stride; ++q) column_or[q] = d0[q] & d1[q] & d2[q];
+    for (int q = 0; q + 1 < stride; ++q) {
+      const uint64_t a = column_or[q], b = column_or[q + 1];
+      out[q] = a & (a >> 1 | b << 63) & (a >> 2 | b << 62);
+    }
+    out[stride - 1] = 0;
+    ClearTail(out, stride, w);
   }
 }
 
@@ -281,7 +343,7 @@ void FillAndLabel(const PixelRect& rect, int image_width, int image_height, int 
   s.fg_row_begin.resize(h + 1);
   for (int j = 0; j < h; ++j) {
     s.fg_row_begin[j] = static_cast<int>(s.fg_runs.size());
-    ExtractRuns(s.closed.data() + static_cast<size_t>(j) * w, w, s.fg_runs);
+    ExtractRuns(s.closed.data() + static_cast<size_t>(j) * s.stride, w, s.fg_runs);
   }
   s.fg_row_begin[h] = static_cast<int>(s.fg_runs.size());
 
@@ -495,89 +557,115 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
       std::max(component.bbox.x0 - margin, rect.x0), std::max(component.bbox.y0 - margin, rect.y0),
       std::min(component.bbox.x1 + margin, rect.x1), std::min(component.bbox.y1 + margin, rect.y1)};
   const int pw = patch.width(), ph = patch.height();
-  // Masks over the patch, each with a one-pixel frame of zeros (stride ps): the region, the
-  // closed edges of anything else, the region grown by `grow` and by `grow + ring` (dilations
-  // by the 3x3 square: chessboard distance), and the 3x3 neighbourhood of the other edges.
-  const int ps = pw + 2;
-  const size_t size = static_cast<size_t>(ps) * (ph + 2);
-  for (std::vector<uint8_t>* mask :
+  // Bit masks over the patch (ms words a row): the region, the closed edges of anything else,
+  // the region grown by `grow` and by `grow + ring` (dilations by the 3x3 square: chessboard
+  // distance), and the 3x3 neighbourhood of the other edges. Pixels beyond the patch count as 0.
+  const int ms = RowWords(pw);
+  const size_t size = static_cast<size_t>(ms) * ph;
+  for (std::vector<uint64_t>* mask :
        {&s.mask_self, &s.mask_other, &s.mask_grown, &s.mask_outer, &s.mask_near_other, &s.mask_tmp})
-    mask->assign(size, 0);
-  uint8_t* self = s.mask_self.data();
-  uint8_t* other = s.mask_other.data();
-  const int rw = rect.width();
+    mask->resize(size);
+  uint64_t* self = s.mask_self.data();
+  uint64_t* other = s.mask_other.data();
+  std::fill(self, self + size, 0);
+  const int from = patch.x0 - rect.x0;
   for (int j = 0; j < ph; ++j) {
-    std::memcpy(
-        other + static_cast<size_t>(j + 1) * ps + 1,
-        s.closed.data() + static_cast<size_t>(patch.y0 + j - rect.y0) * rw + (patch.x0 - rect.x0),
-        pw);
+    const uint64_t* closed =
+        s.closed.data() + static_cast<size_t>(patch.y0 + j - rect.y0) * s.stride;
+    uint64_t* row = other + static_cast<size_t>(j) * ms;
+    for (int q = 0; q < ms - 1; ++q) row[q] = q * 64 < pw ? Read64(closed, from + q * 64) : 0;
+    row[ms - 1] = 0;
+    ClearTail(row, ms, pw);
   }
   for (int y = component.bbox.y0; y < component.bbox.y1; ++y) {
     const int row = y - rect.y0;
+    uint64_t* self_row = self + static_cast<size_t>(y - patch.y0) * ms;
     for (int k = s.filled_row_begin[row]; k < s.filled_row_begin[row + 1]; ++k) {
       if (s.run_component[k] != component_index) continue;
       const Run& run = s.filled_runs[k];
-      const size_t at =
-          static_cast<size_t>(y - patch.y0 + 1) * ps + (rect.x0 + run.x0 - patch.x0 + 1);
-      std::memset(self + at, 1, run.x1 - run.x0);
-      std::memset(other + at, 0, run.x1 - run.x0);
+      SetBits(self_row, rect.x0 + run.x0 - patch.x0, rect.x0 + run.x1 - patch.x0);
     }
+    uint64_t* other_row = other + static_cast<size_t>(y - patch.y0) * ms;
+    for (int q = 0; q < ms; ++q) other_row[q] &= ~self_row[q];
   }
-  auto dilate = [&](const uint8_t* source, uint8_t* target) {
-    uint8_t* column_or = s.or_row.data();
-    for (int j = 1; j <= ph; ++j) {
-      const uint8_t* r0 = source + static_cast<size_t>(j - 1) * ps;
-      const uint8_t* r1 = r0 + ps;
-      const uint8_t* r2 = r1 + ps;
-      for (int i = 0; i < ps; ++i) column_or[i] = r0[i] | r1[i] | r2[i];
-      uint8_t* out = target + static_cast<size_t>(j) * ps;
-      for (int i = 1; i <= pw; ++i) out[i] = column_or[i - 1] | column_or[i] | column_or[i + 1];
+  auto dilate = [&](const uint64_t* source, uint64_t* target) {
+    uint64_t* column_or = s.or_row.data();
+    for (int j = 0; j < ph; ++j) {
+      const uint64_t* r1 = source + static_cast<size_t>(j) * ms;
+      for (int q = 0; q < ms; ++q) column_or[q] = r1[q];
+      if (j > 0)
+        for (int q = 0; q < ms; ++q) column_or[q] |= r1[q - ms];
+      if (j + 1 < ph)
+        for (int q = 0; q < ms; ++q) column_or[q] |= r1[q + ms];
+      uint64_t* out = target + static_cast<size_t>(j) * ms;
+      uint64_t previous = 0;
+      for (int q = 0; q + 1 < ms; ++q) {
+        const uint64_t a = column_or[q], next = column_or[q + 1];
+        out[q] = a | (a << 1 | previous >> 63) | (a >> 1 | next << 63);
+        previous = a;
+      }
+      out[ms - 1] = 0;
+      ClearTail(out, ms, pw);
     }
   };
-  EnsureRowBuffers(s, ps);
-  uint8_t* grown = s.mask_grown.data();
-  uint8_t* outer = s.mask_outer.data();
-  uint8_t* near_other = s.mask_near_other.data();
-  std::memcpy(grown, self, size);
+  EnsureRowBuffers(s, pw);
+  std::memcpy(s.mask_grown.data(), self, size * sizeof(uint64_t));
   for (int k = 0; k < grow; ++k) {
-    dilate(grown, s.mask_tmp.data());
+    dilate(s.mask_grown.data(), s.mask_tmp.data());
     std::swap(s.mask_grown, s.mask_tmp);
-    grown = s.mask_grown.data();
   }
-  std::memcpy(outer, grown, size);
+  std::memcpy(s.mask_outer.data(), s.mask_grown.data(), size * sizeof(uint64_t));
   for (int k = 0; k < ring; ++k) {
-    dilate(outer, s.mask_tmp.data());
+    dilate(s.mask_outer.data(), s.mask_tmp.data());
     std::swap(s.mask_outer, s.mask_tmp);
-    outer = s.mask_outer.data();
   }
-  dilate(other, near_other);
+  dilate(other, s.mask_near_other.data());
+  const uint64_t* grown = s.mask_grown.data();
+  const uint64_t* outer = s.mask_outer.data();
+  const uint64_t* near_other = s.mask_near_other.data();
 
-  // Coordinates relative to the region's box centre keep the sums well conditioned.
-  const double ox = 0.5 * (component.bbox.x0 + component.bbox.x1 - 1);
-  const double oy = 0.5 * (component.bbox.y0 + component.bbox.y1 - 1);
+  // Coordinates relative to a pixel at the region's box centre keep the sums small and the
+  // normal equations well conditioned; integers, so that the sums are exact.
+  const int ox = (component.bbox.x0 + component.bbox.x1 - 1) / 2;
+  const int oy = (component.bbox.y0 + component.bbox.y1 - 1) / 2;
 
   // Background plane a + b u + c v, least squares over the ring: the pixels of the outer growth
-  // beyond the grown region, away from other edges.
-  double n = 0, su = 0, sv = 0, suu = 0, suv = 0, svv = 0, si = 0, sui = 0, svi = 0;
+  // beyond the grown region, away from other edges. Exact integer sums.
+  int64_t in = 0, isu = 0, isv = 0, isuu = 0, isuv = 0, isvv = 0, isi = 0, isui = 0, isvi = 0;
   for (int j = 0; j < ph; ++j) {
     const uint8_t* pixels = grey.ptr<uint8_t>(patch.y0 + j) + patch.x0;
-    const size_t row = static_cast<size_t>(j + 1) * ps + 1;
-    const double v = patch.y0 + j - oy;
-    for (int i = 0; i < pw; ++i) {
-      if (!outer[row + i] || grown[row + i] || near_other[row + i]) continue;
-      const double u = patch.x0 + i - ox, value = pixels[i];
-      n += 1;
-      su += u;
-      sv += v;
-      suu += u * u;
-      suv += u * v;
-      svv += v * v;
-      si += value;
-      sui += u * value;
-      svi += v * value;
+    const size_t row = static_cast<size_t>(j) * ms;
+    const int64_t v = patch.y0 + j - oy;
+    int64_t row_n = 0, row_u = 0, row_uu = 0, row_i = 0, row_ui = 0;
+    for (int q = 0; q < ms - 1; ++q) {
+      uint64_t bits = outer[row + q] & ~grown[row + q] & ~near_other[row + q];
+      while (bits != 0) {
+        const int i = q * 64 + std::countr_zero(bits);
+        bits &= bits - 1;
+        const int64_t u = patch.x0 + i - ox, value = pixels[i];
+        row_n += 1;
+        row_u += u;
+        row_uu += u * u;
+        row_i += value;
+        row_ui += u * value;
+      }
     }
+    in += row_n;
+    isu += row_u;
+    isv += v * row_n;
+    isuu += row_uu;
+    isuv += v * row_u;
+    isvv += v * v * row_n;
+    isi += row_i;
+    isui += row_ui;
+    isvi += v * row_i;
   }
-  if (n < 1) return false;
+  if (in < 1) return false;
+  const double n = static_cast<double>(in), su = static_cast<double>(isu),
+               sv = static_cast<double>(isv), suu = static_cast<double>(isuu),
+               suv = static_cast<double>(isuv), svv = static_cast<double>(isvv),
+               si = static_cast<double>(isi), sui = static_cast<double>(isui),
+               svi = static_cast<double>(isvi);
   double plane_a = si / n, plane_b = 0, plane_c = 0;
   // Normal equations [n su sv; su suu suv; sv suv svv] [a b c]^T = [si sui svi]^T by Cramer's
   // rule; a ring too small or too one-sided for a plane keeps the constant mean.
@@ -602,22 +690,27 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
   double m_sum = 0, mu = 0, mv = 0, muu = 0, muv = 0, mvv = 0;
   for (int j = 0; j < ph; ++j) {
     const uint8_t* pixels = grey.ptr<uint8_t>(patch.y0 + j) + patch.x0;
-    const size_t row = static_cast<size_t>(j + 1) * ps + 1;
+    const size_t row = static_cast<size_t>(j) * ms;
     const double v = patch.y0 + j - oy;
-    for (int i = 0; i < pw; ++i) {
-      if (!grown[row + i] || other[row + i]) continue;
-      const double u = patch.x0 + i - ox;
-      const double weight = sign * (pixels[i] - (plane_a + plane_b * u + plane_c * v));
-      w_sum += weight;
-      wu += weight * u;
-      wv += weight * v;
-      if (weight > 0) {
-        m_sum += weight;
-        mu += weight * u;
-        mv += weight * v;
-        muu += weight * u * u;
-        muv += weight * u * v;
-        mvv += weight * v * v;
+    const double row_plane = plane_a + plane_c * v;
+    for (int q = 0; q < ms - 1; ++q) {
+      uint64_t bits = grown[row + q] & ~other[row + q];
+      while (bits != 0) {
+        const int i = q * 64 + std::countr_zero(bits);
+        bits &= bits - 1;
+        const double u = patch.x0 + i - ox;
+        const double weight = sign * (pixels[i] - (row_plane + plane_b * u));
+        w_sum += weight;
+        wu += weight * u;
+        wv += weight * v;
+        if (weight > 0) {
+          m_sum += weight;
+          mu += weight * u;
+          mv += weight * v;
+          muu += weight * u * u;
+          muv += weight * u * v;
+          mvv += weight * v * v;
+        }
       }
     }
   }
