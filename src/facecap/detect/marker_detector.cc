@@ -191,9 +191,12 @@ namespace {
 // Writes the edge decisions (|gx| + |gy| >= threshold) of image row y, columns [xa, xb), to
 // out[0, xb - xa). Requires 1 <= y <= height - 2 and 1 <= xa <= xb <= width - 1. One fused pass:
 // the separable Sobel (vertical smoothing and difference, then horizontal), magnitude and
-// threshold in 16-bit integers, in loops the compiler vectorises.
-void SobelMagnitudeRow(const cv::Mat& grey, int y, int xa, int xb, MarkerDetector::Scratch& s) {
-  const int n = xb - xa;
+// threshold in 16-bit integers, in loops the compiler vectorises. Where the image row allows, the
+// loops run on to a multiple of 16 columns, so that a window's short rows need no scalar tail;
+// returns the number of magnitudes computed (>= xb - xa, those beyond are of the columns after).
+int SobelMagnitudeRow(const cv::Mat& grey, int y, int xa, int xb, MarkerDetector::Scratch& s) {
+  const int rounded = (xb - xa + 15) / 16 * 16;
+  const int n = xa + rounded + 1 <= grey.cols ? rounded : xb - xa;
   const uint8_t* r0 = grey.ptr<uint8_t>(y - 1) + xa - 1;
   const uint8_t* r1 = grey.ptr<uint8_t>(y) + xa - 1;
   const uint8_t* r2 = grey.ptr<uint8_t>(y + 1) + xa - 1;
@@ -211,6 +214,7 @@ void SobelMagnitudeRow(const cv::Mat& grey, int y, int xa, int xb, MarkerDetecto
     const int16_t ay = gy < 0 ? static_cast<int16_t>(-gy) : gy;
     magnitude[i] = static_cast<uint16_t>(ax + ay);
   }
+  return n;
 }
 
 void ThresholdRow(const uint16_t* magnitude, int n, int threshold, uint8_t* out) {
@@ -219,11 +223,11 @@ void ThresholdRow(const uint16_t* magnitude, int n, int threshold, uint8_t* out)
 }
 
 void EnsureRowBuffers(MarkerDetector::Scratch& s, int width) {
-  if (static_cast<int>(s.smooth.size()) < width + 8) {
-    s.smooth.resize(width + 8);
-    s.diff.resize(width + 8);
-    s.magnitude.resize(width + 8);
-    s.edge_bytes.resize(width + 8);
+  if (static_cast<int>(s.smooth.size()) < width + 48) {
+    s.smooth.resize(width + 48);
+    s.diff.resize(width + 48);
+    s.magnitude.resize(width + 48);
+    s.edge_bytes.resize(width + 48);
   }
   if (static_cast<int>(s.or_row.size()) < RowWords(width)) s.or_row.resize(RowWords(width));
 }
@@ -278,8 +282,9 @@ void ClosedEdgeMask(const cv::Mat& grey, const PixelRect& rect, int threshold, b
     uint8_t* bytes = s.edge_bytes.data();
     std::memset(bytes, 0, ew + 8);
     for (int y = std::max(ey0, 1); y < std::min(ey0 + eh, height - 1); ++y) {
-      SobelMagnitudeRow(grey, y, xa, xb, s);
-      ThresholdRow(s.magnitude.data(), xb - xa, threshold, bytes + (xa - ex0));
+      const int computed = SobelMagnitudeRow(grey, y, xa, xb, s);
+      ThresholdRow(s.magnitude.data(), computed, threshold, bytes + (xa - ex0));
+      std::memset(bytes + (xb - ex0), 0, computed - (xb - xa));
       PackRow(bytes, ew, edge_rows.data() + static_cast<size_t>(y - ey0) * stride, stride);
     }
   }
@@ -703,14 +708,14 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
         w_sum += weight;
         wu += weight * u;
         wv += weight * v;
-        if (weight > 0) {
-          m_sum += weight;
-          mu += weight * u;
-          mv += weight * v;
-          muu += weight * u * u;
-          muv += weight * u * v;
-          mvv += weight * v * v;
-        }
+        // Adding zero leaves a sum unchanged: branch-free, where the sign of the weight is noise.
+        const double positive = weight > 0 ? weight : 0.0;
+        m_sum += positive;
+        mu += positive * u;
+        mv += positive * v;
+        muu += positive * u * u;
+        muv += positive * u * v;
+        mvv += positive * v * v;
       }
     }
   }
