@@ -11,3 +11,4 @@ set_target_properties(facecap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINA
 
 facecap_test(app cli_test)
 facecap_test(app detect_command_test)
+facecap_test(app detect_accuracy_test)

@@ -2,6 +2,7 @@
 // a take, for users setting up or debugging a rig. Detector parameters by flags, or by a config
 // file (--config): a JSON object, or TOML/INI lines (CLI11's reader), of the long flag names.
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include "facecap/app/commands.h"
+#include "facecap/detect/detection_accuracy.h"
 #include "facecap/detect/marker_detector.h"
 #include "facecap/io/csv.h"
 #include "facecap/io/take_reader.h"
@@ -79,8 +81,30 @@ void ApplyConfigFile(CLI::App& command, const std::string& path) {
   }
 }
 
+// truth/visibility.csv of a simulated take, by frame and camera: every marker's projection.
+std::map<std::pair<int, int>, std::vector<TruthProjection>> ReadVisibilityTruth(
+    const std::string& take) {
+  const std::filesystem::path path = std::filesystem::path(take) / "truth" / "visibility.csv";
+  if (!std::filesystem::exists(path))
+    throw BadInput(path.string(), "no truth to evaluate against",
+                   "--evaluate needs a simulated take (facecap simulate writes truth/)");
+  const CsvTable table = ReadCsv(path);
+  const int frame = table.Column("frame"), camera = table.Column("camera");
+  const int visible = table.Column("visible"), fraction = table.Column("visible_fraction");
+  const int u = table.Column("u_px"), v = table.Column("v_px");
+  std::map<std::pair<int, int>, std::vector<TruthProjection>> truth;
+  for (size_t row = 0; row < table.rows.size(); ++row)
+    truth[{static_cast<int>(table.Integer(row, frame)),
+           static_cast<int>(table.Integer(row, camera))}]
+        .push_back({table.Number(row, u), table.Number(row, v), table.Number(row, fraction),
+                    table.Integer(row, visible) != 0});
+  return truth;
+}
+
 struct DetectCommandOptions {
   std::string take;
+  bool evaluate = false;
+  DetectionAccuracyOptions accuracy;
   std::string out = "detections.csv";
   int frames = 0;  // 0: all.
   std::string polarity = "bright";
@@ -102,6 +126,9 @@ void RunDetect(DetectCommandOptions& options) {
   MarkerDetector detector(detector_options);
 
   TakeReader reader(options.take);
+  std::map<std::pair<int, int>, std::vector<TruthProjection>> truth;
+  if (options.evaluate) truth = ReadVisibilityTruth(options.take);
+  DetectionAccuracyEvaluator evaluator(options.accuracy);
   for (const std::string& note : reader.notes()) std::cerr << "facecap detect: " << note << '\n';
   const int frames =
       options.frames > 0 ? std::min(options.frames, reader.frame_count()) : reader.frame_count();
@@ -115,6 +142,17 @@ void RunDetect(DetectCommandOptions& options) {
       const MarkerDetectionResult result = detector.Detect(images[camera]);
       for (const MarkerDetection& d : result.detections)
         csv.AddRow({frame, camera, d.x_px, d.y_px, d.area_px, d.roundness});
+      if (options.evaluate) {
+        std::vector<DetectedPoint> points;
+        for (const MarkerDetection& d : result.detections) points.push_back({d.x_px, d.y_px});
+        const auto it = truth.find({frame, camera});
+        if (it == truth.end())
+          throw BadInput(
+              options.take + "/truth/visibility.csv",
+              "no rows for frame " + std::to_string(frame) + ", camera " + std::to_string(camera),
+              "the truth does not belong to these images: simulate the take again");
+        evaluator.AddImage(it->second, points);
+      }
       detections += static_cast<int64_t>(result.detections.size());
       if (result.candidates_capped) ++capped_images;
       for (const std::string& warning : result.warnings) ++warnings[warning];
@@ -131,6 +169,7 @@ void RunDetect(DetectCommandOptions& options) {
   if (capped_images > 0)
     std::cout << "facecap detect: " << capped_images
               << " images hit the candidate cap (--max-candidates)\n";
+  if (options.evaluate) std::cout << evaluator.Result().ToJson() << '\n';
 }
 
 }  // namespace
@@ -151,6 +190,14 @@ void AddDetectCommand(CLI::App& app) {
                    "take folder (rig.yaml and one video or folder per camera)")
       ->required();
   detect->add_option("--out", options->out, "CSV file to write")->capture_default_str();
+  detect->add_flag("--evaluate", options->evaluate,
+                   "hold the detections against the take's truth/visibility.csv (a simulated "
+                   "take) and print recall, centroid RMS (fully and partly visible markers "
+                   "apart) and false detections per image as one JSON line");
+  detect
+      ->add_option("--match-radius", options->accuracy.match_radius_px,
+                   "--evaluate: a detection farther than this from every seen marker is false")
+      ->capture_default_str();
   detect->add_option("--frames", options->frames, "detect in the first N frames only (0: all)")
       ->capture_default_str();
   detect->add_option("--polarity", options->polarity, "markers brighter or darker than the skin")
