@@ -12,5 +12,6 @@ void AddRigCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddDetectCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
+void AddSimulateCommand(CLI::App& app);
 
 }  // namespace facecap::app

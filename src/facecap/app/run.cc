@@ -21,6 +21,7 @@ int Run(int argc, const char* const* argv, std::ostream& err) {
   AddDemoCommand(app);
   AddDetectCommand(app);
   AddBenchCommand(app);
+  AddSimulateCommand(app);
 
   try {
     app.parse(argc, argv);
