@@ -14,53 +14,49 @@ Eigen::Matrix<double, 3, 4> Camera::ProjectionMatrix() const {
   return K() * cam_from_rig.ToMatrix();
 }
 
-Eigen::Vector2d Camera::Distort(const Eigen::Vector2d& normalized,
-                                Eigen::Matrix2d* jacobian) const {
-  const auto& [k1, k2, p1, p2, k3] = distortion;
-  const double x = normalized.x();
-  const double y = normalized.y();
-  const double r2 = x * x + y * y;
-  const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
-  const Eigen::Vector2d distorted(x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x),
-                                  y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y);
-  if (jacobian != nullptr) {
-    // d radial / d r2, then the chain rule through r2 = x^2 + y^2.
-    const double radial_d_r2 = k1 + r2 * (2 * k2 + 3 * k3 * r2);
-    (*jacobian)(0, 0) = radial + 2 * x * x * radial_d_r2 + 2 * p1 * y + 6 * p2 * x;
-    (*jacobian)(0, 1) = 2 * x * y * radial_d_r2 + 2 * p1 * x + 2 * p2 * y;
-    (*jacobian)(1, 0) = 2 * x * y * radial_d_r2 + 2 * p1 * x + 2 * p2 * y;
-    (*jacobian)(1, 1) = radial + 2 * y * y * radial_d_r2 + 6 * p1 * y + 2 * p2 * x;
+Eigen::Vector2d Camera::Undistort(const Eigen::Vector2d& distorted_normalized,
+                                  Eigen::Matrix2d* jacobian_at_result) const {
+  if (distortion.IsZero()) {
+    if (jacobian_at_result != nullptr) jacobian_at_result->setIdentity();
+    return distorted_normalized;
   }
-  return distorted;
-}
-
-Eigen::Vector2d Camera::Undistort(const Eigen::Vector2d& distorted_normalized) const {
-  if (distortion.IsZero()) return distorted_normalized;
   // Newton's method from the distorted point, with step halving so that a step never makes
   // the residual worse (it can overshoot where the model bends strongly). The tolerance is far
-  // below a micro-pixel for any focal length facecap meets.
+  // below a micro-pixel for any focal length facecap meets (1e-12 normalised: a nano-pixel at
+  // f = 1000 px). The 2x2 Newton system is solved by
+  // its explicit inverse: every detection of every frame is undistorted, and a pivoted LU costs
+  // several times more for the same answer.
   constexpr int kMaxIterations = 100;
-  constexpr double kTolerance = 1e-14;
+  constexpr double kTolerance2 = 1e-12 * 1e-12;
   Eigen::Vector2d estimate = distorted_normalized;
   Eigen::Matrix2d jacobian;
   Eigen::Vector2d residual = Distort(estimate, &jacobian) - distorted_normalized;
-  for (int iteration = 0; iteration < kMaxIterations && residual.norm() > kTolerance; ++iteration) {
-    const Eigen::Vector2d step = jacobian.partialPivLu().solve(residual);
+  double residual2 = residual.squaredNorm();
+  for (int iteration = 0; iteration < kMaxIterations && residual2 > kTolerance2; ++iteration) {
+    const double determinant = jacobian(0, 0) * jacobian(1, 1) - jacobian(0, 1) * jacobian(1, 0);
+    if (!(std::abs(determinant) > 0)) break;  // Singular: the model folds over here.
+    const Eigen::Vector2d step =
+        Eigen::Vector2d(jacobian(1, 1) * residual.x() - jacobian(0, 1) * residual.y(),
+                        jacobian(0, 0) * residual.y() - jacobian(1, 0) * residual.x()) /
+        determinant;
     double scale = 1.0;
     for (int halving = 0; halving < 30; ++halving, scale *= 0.5) {
       const Eigen::Vector2d candidate = estimate - scale * step;
       Eigen::Matrix2d candidate_jacobian;
       const Eigen::Vector2d candidate_residual =
           Distort(candidate, &candidate_jacobian) - distorted_normalized;
-      if (candidate_residual.norm() < residual.norm()) {
+      const double candidate_residual2 = candidate_residual.squaredNorm();
+      if (candidate_residual2 < residual2) {
         estimate = candidate;
         residual = candidate_residual;
+        residual2 = candidate_residual2;
         jacobian = candidate_jacobian;
         break;
       }
     }
     if (scale < 1e-8) break;  // No step improves: as close as the model allows.
   }
+  if (jacobian_at_result != nullptr) *jacobian_at_result = jacobian;
   return estimate;
 }
 

@@ -47,8 +47,10 @@ struct Camera {
                           Eigen::Matrix2d* jacobian = nullptr) const;
   // Distorted normalised -> undistorted normalised: Newton's method on Distort, to 1e-6 px and
   // far below wherever the model is invertible (strong barrel distortion at the image corners
-  // included, where OpenCV's fixed-point undistortPoints stops short).
-  Eigen::Vector2d Undistort(const Eigen::Vector2d& distorted_normalized) const;
+  // included, where OpenCV's fixed-point undistortPoints stops short). `jacobian_at_result`,
+  // when given, receives Distort's Jacobian at the result (the last Newton matrix, for free).
+  Eigen::Vector2d Undistort(const Eigen::Vector2d& distorted_normalized,
+                            Eigen::Matrix2d* jacobian_at_result = nullptr) const;
 
   // Point in this camera's frame (z > 0) -> distorted pixel.
   Eigen::Vector2d ProjectFromCam(const Eigen::Vector3d& point_in_cam) const;
@@ -69,5 +71,26 @@ struct Camera {
   Eigen::Vector3d OpticalAxisInRig() const;
   bool IsInImage(const Eigen::Vector2d& pixel) const;
 };
+
+// Inline: the inner loop of undistortion and of every triangulation's Gauss-Newton step.
+inline Eigen::Vector2d Camera::Distort(const Eigen::Vector2d& normalized,
+                                       Eigen::Matrix2d* jacobian) const {
+  const auto& [k1, k2, p1, p2, k3] = distortion;
+  const double x = normalized.x();
+  const double y = normalized.y();
+  const double r2 = x * x + y * y;
+  const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+  const Eigen::Vector2d distorted(x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x),
+                                  y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y);
+  if (jacobian != nullptr) {
+    // d radial / d r2, then the chain rule through r2 = x^2 + y^2.
+    const double radial_d_r2 = k1 + r2 * (2 * k2 + 3 * k3 * r2);
+    (*jacobian)(0, 0) = radial + 2 * x * x * radial_d_r2 + 2 * p1 * y + 6 * p2 * x;
+    (*jacobian)(0, 1) = 2 * x * y * radial_d_r2 + 2 * p1 * x + 2 * p2 * y;
+    (*jacobian)(1, 0) = 2 * x * y * radial_d_r2 + 2 * p1 * x + 2 * p2 * y;
+    (*jacobian)(1, 1) = radial + 2 * y * y * radial_d_r2 + 6 * p1 * y + 2 * p2 * x;
+  }
+  return distorted;
+}
 
 }  // namespace facecap

@@ -1,6 +1,5 @@
 #include "facecap/camera/triangulation.h"
 
-#include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
 
@@ -16,6 +15,31 @@ constexpr double kMinDepthInCamMm = 1e-3;
 constexpr double kMinPivotRatio = 1e-12;
 
 bool IsUsed(std::uint64_t views_used, size_t k) { return (views_used >> k) & 1; }
+
+// Solves the symmetric positive semi-definite 3x3 system a x = b by LDL^T without pivoting,
+// written out: both normal-equation solves of every triangulation go through here, and
+// Eigen's pivoted LDLT costs several times more on a 3x3. nullopt when a pivot falls below
+// kMinPivotRatio times the largest diagonal entry (rank < 3: parallel rays, one view).
+std::optional<Eigen::Vector3d> SolveSymmetric3(const Eigen::Matrix3d& a, const Eigen::Vector3d& b) {
+  const double threshold = kMinPivotRatio * a.diagonal().maxCoeff();
+  const double d0 = a(0, 0);
+  if (!(d0 > threshold)) return std::nullopt;
+  const double l10 = a(1, 0) / d0;
+  const double l20 = a(2, 0) / d0;
+  const double d1 = a(1, 1) - l10 * a(1, 0);
+  if (!(d1 > threshold)) return std::nullopt;
+  const double l21 = (a(2, 1) - l20 * a(1, 0)) / d1;
+  const double d2 = a(2, 2) - l20 * a(2, 0) - l21 * l21 * d1;
+  if (!(d2 > threshold)) return std::nullopt;
+  // Forward (L y = b), diagonal, backward (L^T x = z).
+  const double y0 = b.x();
+  const double y1 = b.y() - l10 * y0;
+  const double y2 = b.z() - l20 * y0 - l21 * y1;
+  const double x2 = y2 / d2;
+  const double x1 = y1 / d1 - l21 * x2;
+  const double x0 = y0 / d0 - l10 * x1 - l20 * x2;
+  return Eigen::Vector3d(x0, x1, x2);
+}
 
 // Residual Project(X) - pixel of one view and, when asked, its 2x3 Jacobian with respect to X:
 // diag(fx, fy) * J_distort * d(normalised)/d(X_cam) * R. False when X is behind the camera.
@@ -80,10 +104,7 @@ std::optional<Eigen::Vector3d> TriangulateLinear(std::span<const TriangulationVi
     ++view_count;
   }
   if (view_count < 2) return std::nullopt;
-  const Eigen::LDLT<Eigen::Matrix3d> ldlt(normal_matrix);
-  const Eigen::Vector3d pivots = ldlt.vectorD().cwiseAbs();
-  if (!(pivots.minCoeff() > kMinPivotRatio * pivots.maxCoeff())) return std::nullopt;
-  return ldlt.solve(normal_rhs);
+  return SolveSymmetric3(normal_matrix, normal_rhs);
 }
 
 std::optional<Eigen::Vector3d> RefineByGaussNewton(std::span<const TriangulationView> views,
@@ -98,12 +119,13 @@ std::optional<Eigen::Vector3d> RefineByGaussNewton(std::span<const Triangulation
   Eigen::Vector3d previous_point = point;
   double previous_cost = std::numeric_limits<double>::infinity();
   double cost = previous_cost;
-  bool converged = false;
   // Each pass evaluates the cost at `point` and, while steps remain, linearises there; the last
   // pass only evaluates. A step that does not lower the cost means the optimum is reached (or
-  // the model is too non-linear there): the better point is kept.
+  // the model is too non-linear there): the better point is kept. A step shorter than the
+  // tolerance ends the solve without moving or evaluating again: that saves a third of the work
+  // of a typical solve (two linearised passes from the DLT start instead of three passes).
   for (int iteration = 0;; ++iteration) {
-    const bool linearise = iteration < options.max_iterations && !converged;
+    const bool linearise = iteration < options.max_iterations;
     Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
     Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
     cost = 0;
@@ -126,12 +148,14 @@ std::optional<Eigen::Vector3d> RefineByGaussNewton(std::span<const Triangulation
       break;
     }
     if (!linearise) break;
-    const Eigen::Vector3d step = -hessian.ldlt().solve(gradient);
-    if (!step.allFinite()) break;
+    const std::optional<Eigen::Vector3d> step = SolveSymmetric3(hessian, -gradient);
+    if (!step || !step->allFinite()) break;
+    // Converged: the point whose cost was just evaluated is within the tolerance of the
+    // optimum, and its reported error is exact.
+    if (step->norm() < options.step_tolerance_mm) break;
     previous_point = point;
     previous_cost = cost;
-    point += step;
-    converged = step.norm() < options.step_tolerance_mm;
+    point += *step;
   }
   *reprojection_rms_px = std::sqrt(cost / view_count);
   return point;

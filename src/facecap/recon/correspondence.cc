@@ -32,6 +32,10 @@ CorrespondenceSearch::CorrespondenceSearch(const Rig& rig, const CorrespondenceO
   options_.Check();
   if (rig_.size() < 2) throw BadInput("rig", "correspondence needs at least two cameras");
   depth_axis_ = DepthAxis::OfCamera(rig_.cameras.front());
+  for (const Camera& camera : rig_.cameras) {
+    centers_in_rig_.push_back(camera.CenterInRig());
+    rig_from_cam_rotations_.push_back(camera.cam_from_rig.rotation.transpose());
+  }
   for (int i = 0; i < rig_.size(); ++i) {
     for (int j = i + 1; j < rig_.size(); ++j) {
       const Camera& camera_i = rig_.cameras[i];
@@ -63,7 +67,7 @@ void CorrespondenceSearch::SetDetections(
   nodes_.clear();
   for (int camera = 0; camera < camera_count; ++camera) {
     const Camera& intrinsics = rig_.cameras[camera];
-    const Eigen::Matrix3d rig_from_cam_rotation = intrinsics.cam_from_rig.rotation.transpose();
+    const Eigen::Matrix3d& rig_from_cam_rotation = rig_from_cam_rotations_[camera];
     node_offsets_[camera] = static_cast<int>(nodes_.size());
     const std::vector<Eigen::Vector2d>& pixels = pixels_per_camera[camera];
     for (size_t detection = 0; detection < pixels.size(); ++detection) {
@@ -75,9 +79,17 @@ void CorrespondenceSearch::SetDetections(
       Node node;
       node.camera = camera;
       node.pixel = pixels[detection];
-      node.normalized = intrinsics.PixelToNormalized(node.pixel);
+      // One Newton solve per detection gives both the undistorted point and the distortion's
+      // Jacobian there, hence the local pixel scale (PixelsPerNormalizedUnit).
+      Eigen::Matrix2d distort_jacobian;
+      node.normalized =
+          intrinsics.Undistort(Eigen::Vector2d((node.pixel.x() - intrinsics.cx) / intrinsics.fx,
+                                               (node.pixel.y() - intrinsics.cy) / intrinsics.fy),
+                               &distort_jacobian);
       node.ray_in_rig = rig_from_cam_rotation * node.normalized.homogeneous();
-      node.px_per_normalized = PixelsPerNormalizedUnit(intrinsics, node.normalized);
+      node.px_per_normalized = std::sqrt(intrinsics.fx * intrinsics.fy *
+                                         std::abs(distort_jacobian(0, 0) * distort_jacobian(1, 1) -
+                                                  distort_jacobian(0, 1) * distort_jacobian(1, 0)));
       nodes_.push_back(node);
     }
   }
@@ -86,8 +98,7 @@ void CorrespondenceSearch::SetDetections(
   const int node_total = node_count();
   segments_.resize(static_cast<size_t>(node_total) * camera_count);
   for (int node = 0; node < node_total; ++node) {
-    const Camera& own = rig_.cameras[nodes_[node].camera];
-    const Eigen::Vector3d center_in_rig = own.CenterInRig();
+    const Eigen::Vector3d& center_in_rig = centers_in_rig_[nodes_[node].camera];
     for (int camera = 0; camera < camera_count; ++camera) {
       segments_[static_cast<size_t>(node) * camera_count + camera] =
           camera == nodes_[node].camera

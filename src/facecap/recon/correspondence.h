@@ -114,6 +114,8 @@ class CorrespondenceSearch {
   CorrespondenceOptions options_;
   DepthAxis depth_axis_;
   std::vector<PairGeometry> pairs_;
+  std::vector<Eigen::Vector3d> centers_in_rig_;
+  std::vector<Eigen::Matrix3d> rig_from_cam_rotations_;
 
   // Per frame, storage reused from frame to frame.
   std::vector<int> node_offsets_;

@@ -42,6 +42,16 @@ bool Reconstructor::AllFree(std::span<const int> members) const {
                      [&](int node) { return point_of_node_[node] < 0; });
 }
 
+bool Reconstructor::IsRetriedCandidate(std::span<const int> members, size_t retried_count) const {
+  const std::vector<Candidate>& candidates = candidates_by_size_[members.size()];
+  for (size_t c = 0; c < retried_count; ++c) {
+    const std::span<const int> retried = std::span<const int>(candidate_members_)
+                                             .subspan(candidates[c].first_member, members.size());
+    if (std::equal(members.begin(), members.end(), retried.begin())) return true;
+  }
+  return false;
+}
+
 void Reconstructor::EvaluateTuple(std::span<const int> members, ReconstructionCounts* counts) {
   views_.clear();
   for (const int node : members) {
@@ -99,9 +109,14 @@ void Reconstructor::Reconstruct(std::span<const std::vector<Eigen::Vector2d>> pi
   decided_by_cost_.clear();
 
   for (int size = max_size; size >= 2; --size) {
+    // Candidates of this size filed so far came from larger tuples by the retry: a tuple equal
+    // to one of them would be triangulated again to the same result.
+    const size_t retried_count = candidates_by_size_[size].size();
     for (const int t : tuples_by_size_[size]) {
       const std::span<const int> members = search_.TupleMembers(tuples_[t]);
-      if (AllFree(members)) EvaluateTuple(members, &counts);
+      if (AllFree(members) && !IsRetriedCandidate(members, retried_count)) {
+        EvaluateTuple(members, &counts);
+      }
     }
     std::vector<Candidate>& candidates = candidates_by_size_[size];
     std::sort(candidates.begin(), candidates.end(),

@@ -98,6 +98,8 @@ class Reconstructor {
   // Triangulates one tuple; files the result as a candidate of its (possibly reduced) size.
   void EvaluateTuple(std::span<const int> members, ReconstructionCounts* counts);
   bool AllFree(std::span<const int> members) const;
+  // True when `members` equals one of the first `retried_count` candidates of its size.
+  bool IsRetriedCandidate(std::span<const int> members, size_t retried_count) const;
 
   ReconstructionOptions options_;
   CorrespondenceSearch search_;
