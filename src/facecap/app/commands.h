@@ -12,6 +12,7 @@ void AddRigCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddDetectCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
+void AddFaceCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 
 }  // namespace facecap::app

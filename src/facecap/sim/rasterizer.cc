@@ -97,8 +97,9 @@ void Rasterizer::ProjectMesh(const RenderMesh& mesh, const RenderLighting* light
         cam_from_rig_rotation_ * mesh.positions_in_rig[i] + cam_from_rig_translation_;
     Vertex& vertex = vertices_[i];
     vertex = Project(point_in_cam);
-    if (!lighting || !vertex.in_front) continue;
     const Eigen::Vector3f normal = cam_from_rig_rotation_ * mesh.normals_in_rig[i];
+    vertex.normal_in_cam = normal;
+    if (!lighting || !vertex.in_front) continue;
     const float diffuse = std::max(0.0f, normal.dot(to_light));
     const float light =
         lighting->white_dn * (lighting->ambient + (1 - lighting->ambient) * diffuse);
@@ -116,7 +117,7 @@ void Rasterizer::ProjectMesh(const RenderMesh& mesh, const RenderLighting* light
 }
 
 void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& c, const int* discs,
-                                int disc_count, bool depth_only, int depth) {
+                                int disc_count, int depth) {
   if (!a.in_front || !b.in_front || !c.in_front) return;
   const float min_xf = std::min({a.x, b.x, c.x}), max_xf = std::max({a.x, b.x, c.x});
   const float min_yf = std::min({a.y, b.y, c.y}), max_yf = std::max({a.y, b.y, c.y});
@@ -132,10 +133,10 @@ void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& 
       return m;
     };
     const Vertex ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-    RasterTriangle(a, ab, ca, discs, disc_count, depth_only, depth + 1);
-    RasterTriangle(ab, b, bc, discs, disc_count, depth_only, depth + 1);
-    RasterTriangle(ca, bc, c, discs, disc_count, depth_only, depth + 1);
-    RasterTriangle(ab, bc, ca, discs, disc_count, depth_only, depth + 1);
+    RasterTriangle(a, ab, ca, discs, disc_count, depth + 1);
+    RasterTriangle(ab, b, bc, discs, disc_count, depth + 1);
+    RasterTriangle(ca, bc, c, discs, disc_count, depth + 1);
+    RasterTriangle(ab, bc, ca, discs, disc_count, depth + 1);
     return;
   }
   const float area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
@@ -160,19 +161,43 @@ void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& 
   const float ia = a.inverse_depth, ib = b.inverse_depth, ic = c.inverse_depth;
   const float ra = a.radiance * ia, rb = b.radiance * ib, rc = c.radiance * ic;
   constexpr float kInside = -1e-6f;
+  const float dwc_dx = -dwa_dx - dwb_dx;
+  const float inverse_dwa_dx = dwa_dx != 0 ? 1.0f / dwa_dx : 0.0f;
+  const float inverse_dwb_dx = dwb_dx != 0 ? 1.0f / dwb_dx : 0.0f;
+  const float inverse_dwc_dx = dwc_dx != 0 ? 1.0f / dwc_dx : 0.0f;
 
   for (int y = y0; y <= y1; ++y) {
-    float wa = wa_origin + (y - y0) * dwa_dy;
-    float wb = wb_origin + (y - y0) * dwb_dy;
+    const float wa_row = wa_origin + (y - y0) * dwa_dy;
+    const float wb_row = wb_origin + (y - y0) * dwb_dy;
+    const float wc_row = 1.0f - wa_row - wb_row;
+    // The span of this row inside all three edges, solved from the edge functions instead of
+    // testing every pixel of the bounding box (half of which lies outside a triangle). The span
+    // is widened by 1e-4 px so that a pixel centre on a shared edge is never missed by both.
+    float low = static_cast<float>(x0), high = static_cast<float>(x1);
+    bool empty = false;
+    auto clip = [&](float w_row, float dw_dx, float inverse_dw_dx) {
+      if (dw_dx > 0) {
+        low = std::max(low, x0 + (kInside - w_row) * inverse_dw_dx - 1e-4f);
+      } else if (dw_dx < 0) {
+        high = std::min(high, x0 + (kInside - w_row) * inverse_dw_dx + 1e-4f);
+      } else if (w_row < kInside) {
+        empty = true;
+      }
+    };
+    clip(wa_row, dwa_dx, inverse_dwa_dx);
+    clip(wb_row, dwb_dx, inverse_dwb_dx);
+    clip(wc_row, dwc_dx, inverse_dwc_dx);
+    if (empty || low > high) continue;
+    const int xs = static_cast<int>(std::ceil(low)), xe = static_cast<int>(std::floor(high));
     float* depth_row = depth_.data() + static_cast<size_t>(y) * width_;
     float* pass_row = pass_.data() + static_cast<size_t>(y) * width_;
-    for (int x = x0; x <= x1; ++x, wa += dwa_dx, wb += dwb_dx) {
+    float wa = wa_row + (xs - x0) * dwa_dx;
+    float wb = wb_row + (xs - x0) * dwb_dx;
+    for (int x = xs; x <= xe; ++x, wa += dwa_dx, wb += dwb_dx) {
       const float wc = 1.0f - wa - wb;
-      if (wa < kInside || wb < kInside || wc < kInside) continue;
       const float inverse_depth = wa * ia + wb * ib + wc * ic;
       if (inverse_depth <= depth_row[x]) continue;
       depth_row[x] = inverse_depth;
-      if (depth_only) continue;
       const float z = 1.0f / inverse_depth;
       float radiance = (wa * ra + wb * rb + wc * rc) * z;
       if (disc_count > 0) {
@@ -182,7 +207,11 @@ void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& 
                                       (wc * ic) * z * c.point_in_cam;
         for (int k = 0; k < disc_count; ++k) {
           const int d = discs[k];
-          const float distance = (point - discs_in_cam_[d]).norm();
+          // Most fragments of a triangle near a disc lie outside it: compare squares first.
+          const float reach = disc_radius_[d] + 0.5f * disc_edge_mm_;
+          const float distance2 = (point - discs_in_cam_[d]).squaredNorm();
+          if (distance2 >= reach * reach) continue;
+          const float distance = std::sqrt(distance2);
           const float coverage =
               std::clamp((disc_radius_[d] - distance) / disc_edge_mm_ + 0.5f, 0.0f, 1.0f);
           if (coverage > 0) {
@@ -199,6 +228,19 @@ void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& 
   }
 }
 
+bool Rasterizer::IsFrontFace(const Eigen::Vector3i& triangle) const {
+  const Vertex& a = vertices_[triangle[0]];
+  const Vertex& b = vertices_[triangle[1]];
+  const Vertex& c = vertices_[triangle[2]];
+  if (!a.in_front || !b.in_front || !c.in_front) return false;
+  // A back face: the geometric normal, oriented like the vertex normals (so the mesh's winding
+  // does not matter), points away from the camera at the origin of the camera frame.
+  Eigen::Vector3f normal = (b.point_in_cam - a.point_in_cam).cross(c.point_in_cam - a.point_in_cam);
+  const Eigen::Vector3f vertex_normals = a.normal_in_cam + b.normal_in_cam + c.normal_in_cam;
+  if (normal.dot(vertex_normals) < 0) normal = -normal;
+  return normal.dot(a.point_in_cam) < 0;
+}
+
 void Rasterizer::DrawPass(const std::vector<const RenderMesh*>& meshes,
                           const std::vector<RenderDisc>& discs, const RenderLighting& lighting,
                           const Eigen::Vector2f& jitter_px, float weight) {
@@ -209,7 +251,17 @@ void Rasterizer::DrawPass(const std::vector<const RenderMesh*>& meshes,
         lighting.background_top_dn + (lighting.background_bottom_dn - lighting.background_top_dn) *
                                          static_cast<float>(y) / std::max(1, height_ - 1);
   }
-  // The whole pass buffer starts as the background; afterwards only the region drawn is reset.
+  // Outside the region the last pass drew, the buffers still hold the background and no depth:
+  // only that region is reset, unless the background changed.
+  if (lighting.background_top_dn != filled_background_top_ ||
+      lighting.background_bottom_dn != filled_background_bottom_) {
+    min_x_ = 0;
+    min_y_ = 0;
+    max_x_ = width_ - 1;
+    max_y_ = height_ - 1;
+    filled_background_top_ = lighting.background_top_dn;
+    filled_background_bottom_ = lighting.background_bottom_dn;
+  }
   ClearPass();
   discs_in_cam_.resize(discs.size());
   disc_radius_.resize(discs.size());
@@ -231,23 +283,14 @@ void Rasterizer::DrawPass(const std::vector<const RenderMesh*>& meshes,
       const Vertex& a = vertices_[triangle[0]];
       const Vertex& b = vertices_[triangle[1]];
       const Vertex& c = vertices_[triangle[2]];
-      if (!a.in_front || !b.in_front || !c.in_front) continue;
-      // Back faces: the geometric normal, oriented like the vertex normals, points away from
-      // the camera (at the origin of the camera frame).
-      Eigen::Vector3f normal =
-          (b.point_in_cam - a.point_in_cam).cross(c.point_in_cam - a.point_in_cam);
-      const Eigen::Vector3f vertex_normals = mesh->normals_in_rig[triangle[0]] +
-                                             mesh->normals_in_rig[triangle[1]] +
-                                             mesh->normals_in_rig[triangle[2]];
-      if (normal.dot(cam_from_rig_rotation_ * vertex_normals) < 0) normal = -normal;
-      if (normal.dot(a.point_in_cam) >= 0) continue;
+      if (!IsFrontFace(triangle)) continue;
       const int* disc_list = nullptr;
       int disc_count = 0;
       if (has_discs) {
         disc_list = mesh->disc_index.data() + mesh->disc_begin[t];
         disc_count = mesh->disc_begin[t + 1] - mesh->disc_begin[t];
       }
-      RasterTriangle(a, b, c, disc_list, disc_count, false, 0);
+      RasterTriangle(a, b, c, disc_list, disc_count, 0);
     }
   }
   // Accumulate: the frame starts at zero, every pass adds weight * (its radiance).
@@ -271,24 +314,6 @@ void Rasterizer::ClearPass() {
     std::fill(pass_row + min_x_, pass_row + max_x_ + 1, background_[y]);
     std::fill(depth_row + min_x_, depth_row + max_x_ + 1, 0.0f);
   }
-}
-
-void Rasterizer::DrawDepth(const std::vector<const RenderMesh*>& meshes) {
-  jitter_ = Eigen::Vector2f::Zero();
-  // The visibility depth must be valid everywhere: clear it whole, and leave the pass buffers
-  // marked as touched everywhere so that the next pass clears them whole too.
-  std::fill(depth_.begin(), depth_.end(), 0.0f);
-  for (const RenderMesh* mesh : meshes) {
-    ProjectMesh(*mesh, nullptr);
-    for (const Eigen::Vector3i& triangle : mesh->triangles) {
-      RasterTriangle(vertices_[triangle[0]], vertices_[triangle[1]], vertices_[triangle[2]],
-                     nullptr, 0, true, 0);
-    }
-  }
-  min_x_ = 0;
-  min_y_ = 0;
-  max_x_ = width_ - 1;
-  max_y_ = height_ - 1;
 }
 
 }  // namespace facecap
