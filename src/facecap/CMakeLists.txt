@@ -2,4 +2,6 @@
 add_subdirectory(util)
 add_subdirectory(geometry)
 add_subdirectory(camera)
+add_subdirectory(face)
+add_subdirectory(track)
 add_subdirectory(app)

@@ -1,0 +1,84 @@
+#include "facecap/face/muscle_solver.h"
+
+#include <cmath>
+#include <vector>
+
+#include "facecap/util/error.h"
+
+namespace facecap {
+namespace {
+
+BoundedLeastSquares MakeSolver(Eigen::MatrixXd basis, const MuscleSolverOptions& options) {
+  options.Check();
+  const std::string where = "MuscleSolver";
+  if (basis.rows() == 0 || basis.rows() % 3 != 0) {
+    throw BadInput(where, "the displacement basis has " + std::to_string(basis.rows()) +
+                              " rows: it needs 3 per marker");
+  }
+  if (basis.cols() < 2) {
+    throw BadInput(where,
+                   "the displacement basis needs a column per muscle and one for the "
+                   "mouth opening");
+  }
+  const int n = static_cast<int>(basis.cols());
+  Eigen::VectorXd lower = Eigen::VectorXd::Constant(n, options.muscle_lower);
+  Eigen::VectorXd upper = Eigen::VectorXd::Constant(n, options.muscle_upper);
+  lower(n - 1) = options.mouth_opening_lower;
+  upper(n - 1) = options.mouth_opening_upper;
+  BoundedLeastSquaresOptions solver_options;
+  solver_options.max_iterations = options.max_iterations;
+  return BoundedLeastSquares(std::move(basis), std::move(lower), std::move(upper), solver_options);
+}
+
+}  // namespace
+
+void MuscleSolverOptions::Check() const {
+  const std::string where = "MuscleSolverOptions";
+  if (!(muscle_lower <= 0.0 && 0.0 <= muscle_upper) || !std::isfinite(muscle_lower) ||
+      !std::isfinite(muscle_upper)) {
+    throw BadInput(where + ": fields 'muscle_lower', 'muscle_upper'",
+                   "need finite lower <= 0 <= upper (the neutral face, c = 0, is feasible)");
+  }
+  if (!(mouth_opening_lower <= 0.0 && 0.0 <= mouth_opening_upper) ||
+      !std::isfinite(mouth_opening_lower) || !std::isfinite(mouth_opening_upper)) {
+    throw BadInput(where + ": fields 'mouth_opening_lower', 'mouth_opening_upper'",
+                   "need finite lower <= 0 <= upper (the neutral face, c = 0, is feasible)");
+  }
+  if (max_iterations < 1) throw BadInput(where + ": field 'max_iterations'", "must be >= 1");
+}
+
+MuscleSolver::MuscleSolver(Eigen::MatrixXd displacement_basis, const MuscleSolverOptions& options)
+    : solver_(MakeSolver(std::move(displacement_basis), options)) {}
+
+MuscleSolve MuscleSolver::Solve(const Eigen::VectorXd& displacements_mm,
+                                std::span<const bool> marker_seen,
+                                std::span<const double> previous_contractions) const {
+  if (!marker_seen.empty() && static_cast<int>(marker_seen.size()) != markers()) {
+    throw BadInput("MuscleSolver::Solve", "marker_seen has " + std::to_string(marker_seen.size()) +
+                                              " entries for " + std::to_string(markers()) +
+                                              " markers");
+  }
+  MuscleSolve result;
+  BoundedLeastSquaresSummary summary;
+  if (marker_seen.empty()) {
+    result.markers_seen = markers();
+    summary = solver_.Solve(displacements_mm, {}, previous_contractions);
+  } else {
+    std::vector<double> row_weights(solver_.rows());
+    for (int i = 0; i < markers(); ++i) {
+      result.markers_seen += marker_seen[i] ? 1 : 0;
+      for (int axis = 0; axis < 3; ++axis) row_weights[3 * i + axis] = marker_seen[i] ? 1 : 0;
+    }
+    summary = solver_.Solve(displacements_mm, row_weights, previous_contractions);
+  }
+  result.status = summary.status;
+  result.message = std::move(summary.message);
+  result.contractions = std::move(summary.solution);
+  result.iterations = summary.iterations;
+  result.kkt_residual = summary.kkt_residual;
+  result.residual_rms_mm =
+      result.markers_seen > 0 ? std::sqrt(summary.squared_residual / result.markers_seen) : 0.0;
+  return result;
+}
+
+}  // namespace facecap

@@ -1,0 +1,64 @@
+#pragma once
+
+// The per-frame muscle solve of NOTES.md 5.1 (Eqs. 3-5): the contractions c that best explain
+// the markers' displacements g from the neutral face (head pose removed, face frame), g = M c,
+// within the paper's bounds -0.25 <= c_j <= 1 for the muscles and -0.01 <= c <= 1 for the
+// mouth opening.
+
+#include <Eigen/Core>
+#include <span>
+#include <string>
+
+#include "facecap/face/bounded_least_squares.h"
+
+namespace facecap {
+
+struct MuscleSolverOptions {
+  double muscle_lower = -0.25;
+  double muscle_upper = 1.0;
+  double mouth_opening_lower = -0.01;
+  double mouth_opening_upper = 1.0;
+  int max_iterations = 200;
+
+  void Check() const;  // Throws facecap::Error (kBadInput) when a value is out of range.
+};
+
+struct MuscleSolve {
+  BoundedLeastSquaresStatus status = BoundedLeastSquaresStatus::kSolved;
+  std::string message;
+  Eigen::VectorXd contractions;  // One per muscle, the mouth opening last.
+  double residual_rms_mm = 0.0;  // sqrt(sum over seen markers |M_i c - g_i|^2 / markers seen).
+  int markers_seen = 0;
+  int iterations = 0;
+  double kkt_residual = 0.0;  // As BoundedLeastSquaresSummary::kkt_residual, in mm^2.
+
+  bool ok() const { return status == BoundedLeastSquaresStatus::kSolved; }
+};
+
+class MuscleSolver {
+ public:
+  // `displacement_basis` is M: 3 rows per marker (x, y, z in the face frame, marker after
+  // marker), one column per muscle with the mouth opening last; column j holds b_ij m_ij, the
+  // displacement (mm) that unit contraction of muscle j gives each marker. Throws
+  // facecap::Error (kBadInput) when the row count is not a multiple of 3, there are fewer than
+  // two columns, or M lacks full column rank (a muscle that moves no marker).
+  explicit MuscleSolver(Eigen::MatrixXd displacement_basis,
+                        const MuscleSolverOptions& options = {});
+
+  // Solves min |M c - g|^2 over the seen markers within the bounds (NOTES.md 5.1), exactly.
+  // `displacements_mm` is g, laid out as M's rows; `marker_seen` (empty: all seen) drops the
+  // markers not seen this frame; `previous_contractions` (empty or one per column) warm-starts
+  // the active set. A frame with too few markers seen to determine every muscle gives
+  // status kRankDeficient, not an exception. Throws facecap::Error (kBadInput) on wrong sizes.
+  MuscleSolve Solve(const Eigen::VectorXd& displacements_mm, std::span<const bool> marker_seen = {},
+                    std::span<const double> previous_contractions = {}) const;
+
+  int markers() const { return solver_.rows() / 3; }
+  int contractions() const { return solver_.cols(); }
+  const BoundedLeastSquares& solver() const { return solver_; }
+
+ private:
+  BoundedLeastSquares solver_;
+};
+
+}  // namespace facecap

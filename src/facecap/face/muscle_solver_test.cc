@@ -1,0 +1,118 @@
+#include "facecap/face/muscle_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include "facecap/util/error.h"
+
+namespace facecap {
+namespace {
+
+// A basis shaped like the face's: 50 markers, 18 muscles each moving the markers near it by a
+// few millimetres, and a mouth opening moving the lower half of the markers down.
+Eigen::MatrixXd FaceLikeBasis(std::mt19937& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int markers = 50, muscles = 18;
+  Eigen::MatrixXd basis = Eigen::MatrixXd::Zero(3 * markers, muscles + 1);
+  for (int j = 0; j < muscles; ++j) {
+    for (int i = 0; i < markers; ++i) {
+      if ((i + 3 * j) % 7 > 2) continue;  // Each muscle reaches about 40% of the markers.
+      for (int axis = 0; axis < 3; ++axis) basis(3 * i + axis, j) = 4.0 * normal(rng);
+    }
+  }
+  for (int i = markers / 2; i < markers; ++i) basis(3 * i + 1, muscles) = -10.0;
+  return basis;
+}
+
+TEST(MuscleSolver, RecoversContractionsWithinTheBounds) {
+  std::mt19937 rng(1);
+  const MuscleSolver solver(FaceLikeBasis(rng));
+  ASSERT_EQ(solver.markers(), 50);
+  ASSERT_EQ(solver.contractions(), 19);
+  std::uniform_real_distribution<double> contraction(-0.25, 1.0);
+  Eigen::VectorXd truth(19);
+  for (int j = 0; j < 18; ++j) truth(j) = contraction(rng);
+  truth(18) = 0.4;
+  const Eigen::VectorXd displacements = solver.solver().design() * truth;
+  const MuscleSolve solve = solver.Solve(displacements);
+  ASSERT_TRUE(solve.ok()) << solve.message;
+  EXPECT_LT((solve.contractions - truth).lpNorm<Eigen::Infinity>(), 1e-9);
+  EXPECT_LT(solve.residual_rms_mm, 1e-9);
+  EXPECT_EQ(solve.markers_seen, 50);
+}
+
+TEST(MuscleSolver, AppliesThePapersBoundsAndReportsTheResidual) {
+  std::mt19937 rng(2);
+  const MuscleSolver solver(FaceLikeBasis(rng));
+  // A mouth closing harder than the neutral face (c < -0.01) and one muscle pulled past 1.
+  Eigen::VectorXd wanted = Eigen::VectorXd::Zero(19);
+  wanted(18) = -0.5;
+  wanted(3) = 1.7;
+  wanted(5) = -0.9;
+  const Eigen::VectorXd displacements = solver.solver().design() * wanted;
+  const MuscleSolve solve = solver.Solve(displacements);
+  ASSERT_TRUE(solve.ok());
+  EXPECT_EQ(solve.contractions(18), -0.01);
+  EXPECT_EQ(solve.contractions(3), 1.0);
+  EXPECT_EQ(solve.contractions(5), -0.25);
+  EXPECT_LT(solve.kkt_residual, 1e-9);
+  // The residual per marker, recomputed.
+  const Eigen::VectorXd residual = solver.solver().design() * solve.contractions - displacements;
+  EXPECT_NEAR(solve.residual_rms_mm, std::sqrt(residual.squaredNorm() / 50), 1e-12);
+  EXPECT_GT(solve.residual_rms_mm, 1.0);
+}
+
+TEST(MuscleSolver, UnseenMarkersAreLeftOut) {
+  std::mt19937 rng(3);
+  const Eigen::MatrixXd basis = FaceLikeBasis(rng);
+  const MuscleSolver solver(basis);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::VectorXd displacements = Eigen::VectorXd::NullaryExpr(150, [&] { return normal(rng); });
+  std::vector<char> seen_storage(50, 1);
+  for (int i = 0; i < 50; i += 6) seen_storage[i] = 0;
+  // Unseen markers carry garbage that must not matter.
+  for (int i = 0; i < 50; ++i) {
+    if (!seen_storage[i]) displacements.segment<3>(3 * i).setConstant(1e6);
+  }
+  const std::vector<bool> seen(seen_storage.begin(), seen_storage.end());
+  bool seen_array[50];
+  for (int i = 0; i < 50; ++i) seen_array[i] = seen[i];
+  const MuscleSolve solve = solver.Solve(displacements, std::span<const bool>(seen_array, 50));
+  ASSERT_TRUE(solve.ok()) << solve.message;
+
+  // Reference: the same solve on the seen markers' rows only.
+  std::vector<int> rows;
+  for (int i = 0; i < 50; ++i) {
+    if (seen[i]) rows.insert(rows.end(), {3 * i, 3 * i + 1, 3 * i + 2});
+  }
+  Eigen::MatrixXd kept_basis(rows.size(), 19);
+  Eigen::VectorXd kept_displacements(rows.size());
+  for (size_t r = 0; r < rows.size(); ++r) {
+    kept_basis.row(r) = basis.row(rows[r]);
+    kept_displacements(r) = displacements(rows[r]);
+  }
+  const MuscleSolve reference = MuscleSolver(kept_basis).Solve(kept_displacements);
+  EXPECT_LT((solve.contractions - reference.contractions).lpNorm<Eigen::Infinity>(), 1e-9);
+  EXPECT_NEAR(solve.residual_rms_mm, reference.residual_rms_mm, 1e-9);
+  EXPECT_EQ(solve.markers_seen, static_cast<int>(rows.size() / 3));
+
+  // Nothing seen: reported, not thrown.
+  bool none[50] = {};
+  EXPECT_EQ(solver.Solve(displacements, std::span<const bool>(none, 50)).status,
+            BoundedLeastSquaresStatus::kRankDeficient);
+}
+
+TEST(MuscleSolver, RejectsBadInput) {
+  EXPECT_THROW(MuscleSolver(Eigen::MatrixXd::Identity(4, 4)), Error);  // Not 3 rows per marker.
+  MuscleSolverOptions options;
+  options.muscle_lower = 0.1;  // The neutral face would be infeasible.
+  EXPECT_THROW(options.Check(), Error);
+  std::mt19937 rng(4);
+  const MuscleSolver solver(FaceLikeBasis(rng));
+  EXPECT_THROW(solver.Solve(Eigen::VectorXd::Zero(10)), Error);
+}
+
+}  // namespace
+}  // namespace facecap
