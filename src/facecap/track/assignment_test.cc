@@ -1,0 +1,97 @@
+#include "facecap/track/assignment.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+#include <random>
+
+namespace facecap {
+namespace {
+
+// Brute force over every injective map of rows to columns, with "unassigned" (-1) at gate_cost
+// when gated.
+double BruteForce(const Eigen::MatrixXd& cost, double gate_cost, bool gated, int row,
+                  std::vector<char>& used) {
+  if (row == cost.rows()) return 0.0;
+  double best = gated ? gate_cost + BruteForce(cost, gate_cost, gated, row + 1, used)
+                      : std::numeric_limits<double>::infinity();
+  for (int c = 0; c < cost.cols(); ++c) {
+    if (used[c] || (gated && cost(row, c) > gate_cost)) continue;
+    used[c] = 1;
+    best = std::min(best, cost(row, c) + BruteForce(cost, gate_cost, gated, row + 1, used));
+    used[c] = 0;
+  }
+  return best;
+}
+
+double TotalCost(const Eigen::MatrixXd& cost, const std::vector<int>& column_of_row,
+                 double gate_cost) {
+  double total = 0.0;
+  for (int r = 0; r < cost.rows(); ++r) {
+    total += column_of_row[r] < 0 ? gate_cost : cost(r, column_of_row[r]);
+  }
+  return total;
+}
+
+void ExpectOneToOne(const std::vector<int>& column_of_row) {
+  std::vector<int> assigned;
+  for (const int c : column_of_row) {
+    if (c >= 0) assigned.push_back(c);
+  }
+  std::sort(assigned.begin(), assigned.end());
+  EXPECT_EQ(std::adjacent_find(assigned.begin(), assigned.end()), assigned.end());
+}
+
+TEST(AssignmentTest, MinCostMatchesBruteForceOnRandomRectangularMatrices) {
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> value(0.0, 10.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int rows = 1 + trial % 6;
+    const int columns = rows + trial % 3;
+    Eigen::MatrixXd cost(rows, columns);
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < columns; ++c) cost(r, c) = value(random);
+    }
+    const std::vector<int> column_of_row = SolveMinCostAssignment(cost);
+    ASSERT_EQ(column_of_row.size(), static_cast<size_t>(rows));
+    for (const int c : column_of_row) ASSERT_GE(c, 0);
+    ExpectOneToOne(column_of_row);
+    std::vector<char> used(columns, 0);
+    EXPECT_NEAR(TotalCost(cost, column_of_row, 0.0), BruteForce(cost, 0.0, false, 0, used), 1e-9);
+  }
+}
+
+TEST(AssignmentTest, GatedMatchesBruteForceAndRespectsTheGate) {
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> value(0.0, 10.0);
+  const double gate = 4.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int rows = 1 + trial % 6;
+    const int columns = 1 + (trial / 6) % 6;  // More rows than columns too.
+    Eigen::MatrixXd cost(rows, columns);
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < columns; ++c) cost(r, c) = value(random);
+    }
+    const std::vector<int> column_of_row = SolveGatedAssignment(cost, gate);
+    ExpectOneToOne(column_of_row);
+    for (int r = 0; r < rows; ++r) {
+      if (column_of_row[r] >= 0) EXPECT_LE(cost(r, column_of_row[r]), gate);
+    }
+    std::vector<char> used(columns, 0);
+    EXPECT_NEAR(TotalCost(cost, column_of_row, gate), BruteForce(cost, gate, true, 0, used), 1e-9);
+  }
+}
+
+TEST(AssignmentTest, TwoMarkersNeverShareTheirNearestPoint) {
+  // Both rows are nearest column 0; greedy matching would give it to both.
+  Eigen::MatrixXd cost(2, 2);
+  cost << 1.0, 3.0,  //
+      1.5, 9.0;
+  const std::vector<int> column_of_row = SolveGatedAssignment(cost, 16.0);
+  EXPECT_EQ(column_of_row, (std::vector<int>{1, 0}));
+}
+
+}  // namespace
+}  // namespace facecap

@@ -1,0 +1,555 @@
+#include "facecap/track/tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+#include "facecap/geometry/horn_alignment.h"
+#include "facecap/util/error.h"
+
+namespace facecap {
+namespace {
+
+// The outcome of matching the points under one case's pose.
+struct CaseOutcome {
+  bool ok = false;
+  std::string message;
+  std::vector<int> point_of_marker;
+  int match_count = 0;
+  HornAlignment rigid_fit;
+};
+
+std::vector<Eigen::Vector3d> PredictInRig(const Rigid3& rig_from_face,
+                                          std::span<const Eigen::Vector3d> neutral_in_face,
+                                          std::span<const Eigen::Vector3d> displacement_in_face) {
+  std::vector<Eigen::Vector3d> predictions(neutral_in_face.size());
+  for (size_t m = 0; m < neutral_in_face.size(); ++m) {
+    predictions[m] = rig_from_face * (neutral_in_face[m] + displacement_in_face[m]);
+  }
+  return predictions;
+}
+
+}  // namespace
+
+void TrackerOptions::Check() const {
+  motion.Check();
+  initial.Check();
+  triangle.Check();
+  statistic.Check();
+  statistic_icp.Check();
+  recovery.Check();
+  eye_status.Check();
+  const std::string where = "tracker options";
+  if (!(match_radius_mm > 0)) throw BadInput(where + ": match_radius_mm", "must be > 0");
+  if (!(min_match_fraction > 0 && min_match_fraction <= 1)) {
+    throw BadInput(where + ": min_match_fraction", "must be in (0, 1]");
+  }
+  if (min_rigid_matches < 3) throw BadInput(where + ": min_rigid_matches", "must be >= 3");
+  if (!(max_rigid_rms_mm > 0)) throw BadInput(where + ": max_rigid_rms_mm", "must be > 0");
+  if (!(rigid_outlier_mm > 0)) throw BadInput(where + ": rigid_outlier_mm", "must be > 0");
+}
+
+std::string_view TrackedMarkerStateName(TrackedMarkerState state) {
+  switch (state) {
+    case TrackedMarkerState::kMissing:
+      return "missing";
+    case TrackedMarkerState::kMeasured:
+      return "measured";
+    case TrackedMarkerState::kRecovered:
+      return "recovered";
+    case TrackedMarkerState::kFilled:
+      return "filled";
+  }
+  return "missing";
+}
+
+int TrackedFrame::CountState(TrackedMarkerState state) const {
+  return static_cast<int>(std::count_if(markers.begin(), markers.end(),
+                                        [&](const TrackedMarker& m) { return m.state == state; }));
+}
+
+Tracker::Tracker(MarkerTemplate layout, const TrackerOptions& options)
+    : layout_(std::move(layout)), options_(options) {
+  layout_.Check("marker template");
+  options_.Check();
+  neutral_in_face_ = layout_.NeutralPositions();
+  rigid_ = layout_.RigidIndices();
+  eyes_[0] = layout_.Eye(Side::kLeft);
+  eyes_[1] = layout_.Eye(Side::kRight);
+  mouth_ = layout_.MouthHexagon();
+  last_displacement_in_face_.assign(layout_.size(), Eigen::Vector3d::Zero());
+}
+
+TrackedFrame Tracker::Track(int frame, double time_s,
+                            std::span<const Eigen::Vector3d> points_in_rig) {
+  TrackedFrame result = Evaluate(frame, time_s, points_in_rig);
+  Commit(result);
+  return result;
+}
+
+Tracker::Prediction Tracker::Predict(int frame) const {
+  // Eq. 2 over the longest run of consecutive labelled frames (at most three) that ends with the
+  // last one: finite differences across a discarded frame would take a gap for one cycle.
+  const int size = static_cast<int>(history_.size());
+  int run = 1;
+  while (run < std::min(size, 3) &&
+         history_[size - run].frame - history_[size - run - 1].frame == 1) {
+    ++run;
+  }
+  const double horizon_s = (frame - history_.back().frame) * options_.motion.cycle_time_s;
+  std::vector<Rigid3> poses;
+  for (int k = size - run; k < size; ++k) poses.push_back(history_[k].rig_from_face);
+  Prediction prediction;
+  prediction.rig_from_face = EstimatePoseMotion(poses, options_.motion).Predict(horizon_s);
+  prediction.displacement_in_face.resize(layout_.size());
+  std::vector<Eigen::Vector3d> displacements;
+  for (int m = 0; m < layout_.size(); ++m) {
+    displacements.clear();
+    for (int k = size - 1; k >= size - run && history_[k].displacement_in_face[m]; --k) {
+      displacements.insert(displacements.begin(), *history_[k].displacement_in_face[m]);
+    }
+    prediction.displacement_in_face[m] =
+        displacements.empty()
+            ? last_displacement_in_face_[m]
+            : EstimateVectorMotion<Eigen::Vector3d>(displacements, options_.motion)
+                  .Predict(horizon_s);
+  }
+  return prediction;
+}
+
+TrackedFrame Tracker::EvaluateInitial(int frame, double time_s,
+                                      std::span<const Eigen::Vector3d> points_in_rig) const {
+  TrackedFrame result;
+  result.frame = frame;
+  result.time_s = time_s;
+  result.point_count = static_cast<int>(points_in_rig.size());
+  result.tracking_case = TrackingCase::kInitial;
+  result.markers.resize(layout_.size());
+  const InitialLabelling labelling = LabelInitialFrame(layout_, points_in_rig, options_.initial);
+  if (!labelling.ok()) {
+    result.message = "initial stage: " + labelling.message + "; trying the next frame";
+    return result;
+  }
+  result.labelled = true;
+  result.message = "initial stage: " + labelling.message;
+  result.match_count = labelling.labelled;
+  result.rig_from_face = labelling.rig_from_face;
+  result.pose_rms_mm = labelling.rigid_rms_residual_mm;
+  result.rigid_markers_used = labelling.rigid_labelled;
+  const Rigid3 face_from_rig = result.rig_from_face.Inverse();
+  for (int m = 0; m < layout_.size(); ++m) {
+    const int point = labelling.point_of_marker[m];
+    if (point < 0) continue;
+    TrackedMarker& marker = result.markers[m];
+    marker.state = TrackedMarkerState::kMeasured;
+    marker.point = point;
+    marker.position_in_rig = points_in_rig[point];
+    marker.displacement_in_face = face_from_rig * marker.position_in_rig - neutral_in_face_[m];
+  }
+  for (int e = 0; e < 2; ++e) {
+    if (!eyes_[e]) continue;
+    const TrackedMarker& upper = result.markers[eyes_[e]->upper_lid];
+    const TrackedMarker& lower = result.markers[eyes_[e]->lower_lid];
+    if (upper.valid() && lower.valid()) {
+      result.eyes[e] = ClassifyEye(layout_.NeutralLidDistance(*eyes_[e]), upper.position_in_rig,
+                                   lower.position_in_rig, options_.eye_status);
+    }
+  }
+  return result;
+}
+
+TrackedFrame Tracker::Evaluate(int frame, double time_s,
+                               std::span<const Eigen::Vector3d> points_in_rig) const {
+  if (!initialised()) return EvaluateInitial(frame, time_s, points_in_rig);
+  if (frame <= last_frame_) {
+    throw BadInput(
+        "tracker: frame " + std::to_string(frame),
+        "frames must come in increasing order (the last was " + std::to_string(last_frame_) + ")");
+  }
+  const int markers = layout_.size();
+  const int points = static_cast<int>(points_in_rig.size());
+  TrackedFrame result;
+  result.frame = frame;
+  result.time_s = time_s;
+  result.point_count = points;
+  result.markers.resize(markers);
+  result.match_threshold =
+      std::max(options_.min_rigid_matches,
+               static_cast<int>(std::ceil(options_.min_match_fraction * markers)));
+  const Prediction prediction = Predict(frame);
+
+  // Horn's method on the matched rigid markers, dropping the worst while it lies off the fit by
+  // more than rigid_outlier_mm: a rigid marker matched to a spurious point must not tilt the
+  // head pose.
+  const auto fit_rigid = [&](std::vector<int>& point_of_marker) {
+    HornAlignment fit;
+    while (true) {
+      std::vector<Eigen::Vector3d> in_face, in_rig;
+      std::vector<int> used;
+      for (const int m : rigid_) {
+        if (point_of_marker[m] < 0) continue;
+        in_face.push_back(neutral_in_face_[m]);
+        in_rig.push_back(points_in_rig[point_of_marker[m]]);
+        used.push_back(m);
+      }
+      fit = AlignHorn(in_face, in_rig);
+      if (!fit.ok() || static_cast<int>(used.size()) <= options_.min_rigid_matches) break;
+      int worst = -1;
+      double worst_error = options_.rigid_outlier_mm;
+      for (size_t i = 0; i < used.size(); ++i) {
+        const double error = (fit.q_from_p * in_face[i] - in_rig[i]).norm();
+        if (error > worst_error) {
+          worst_error = error;
+          worst = used[i];
+        }
+      }
+      if (worst < 0) break;
+      point_of_marker[worst] = -1;
+    }
+    return fit;
+  };
+
+  const auto match_under = [&](const Rigid3& rig_from_face) {
+    CaseOutcome outcome;
+    const std::vector<Eigen::Vector3d> predictions =
+        PredictInRig(rig_from_face, neutral_in_face_, prediction.displacement_in_face);
+    outcome.point_of_marker =
+        AssignToPredictions(predictions, points_in_rig, options_.match_radius_mm);
+    outcome.match_count = static_cast<int>(std::count_if(outcome.point_of_marker.begin(),
+                                                         outcome.point_of_marker.end(),
+                                                         [](int p) { return p >= 0; }));
+    std::ostringstream message;
+    if (outcome.match_count < result.match_threshold) {
+      message << "match count " << outcome.match_count << " below the threshold "
+              << result.match_threshold;
+      outcome.message = message.str();
+      return outcome;
+    }
+    outcome.rigid_fit = fit_rigid(outcome.point_of_marker);
+    if (!outcome.rigid_fit.ok()) {
+      outcome.message = "head pose from the matched rigid markers: " + outcome.rigid_fit.message;
+      return outcome;
+    }
+    int rigid_matched = 0;
+    for (const int m : rigid_) rigid_matched += outcome.point_of_marker[m] >= 0 ? 1 : 0;
+    if (rigid_matched < options_.min_rigid_matches) {
+      message << rigid_matched << " rigid markers matched, " << options_.min_rigid_matches
+              << " needed";
+      outcome.message = message.str();
+      return outcome;
+    }
+    if (outcome.rigid_fit.rms_residual > options_.max_rigid_rms_mm) {
+      message << "rigid markers fit the head pose to " << outcome.rigid_fit.rms_residual
+              << " mm RMS, more than " << options_.max_rigid_rms_mm;
+      outcome.message = message.str();
+      return outcome;
+    }
+    outcome.ok = true;
+    return outcome;
+  };
+
+  std::string log;
+  TrackingCase served = TrackingCase::kKinematic;
+  // Case 1: the kinematic prediction (Eq. 2).
+  CaseOutcome outcome = match_under(prediction.rig_from_face);
+  if (!outcome.ok) {
+    log = "case 1: " + outcome.message;
+    // Case 2: the largest congruent triangle between the rigid markers and the points.
+    served = TrackingCase::kCongruentTriangle;
+    std::vector<Eigen::Vector3d> rigid_in_face;
+    for (const int m : rigid_) {
+      rigid_in_face.push_back(neutral_in_face_[m] + prediction.displacement_in_face[m]);
+    }
+    const CongruentTriangleMatch triangle =
+        FindLargestCongruentTriangle(rigid_in_face, points_in_rig, options_.triangle);
+    if (triangle.found()) {
+      outcome = match_under(triangle.current_from_reference);
+    } else {
+      outcome = CaseOutcome{};
+      outcome.message = "no congruent triangle: " + triangle.message;
+    }
+  }
+  if (!outcome.ok) {
+    log += "; case 2: " + outcome.message;
+    // Case 3: the statistic method, refined by assignment ICP.
+    served = TrackingCase::kStatistic;
+    std::vector<Eigen::Vector3d> expected_in_face(markers);
+    for (int m = 0; m < markers; ++m) {
+      expected_in_face[m] = neutral_in_face_[m] + prediction.displacement_in_face[m];
+    }
+    outcome = CaseOutcome{};
+    if (points < 4) {
+      outcome.message = "fewer than 4 points";
+    } else {
+      const StatisticAlignment statistic = AlignStatisticNear(
+          expected_in_face, points_in_rig, prediction.rig_from_face, options_.statistic);
+      if (!statistic.ok()) {
+        outcome.message = "statistic method: " + statistic.message;
+      } else {
+        const AssignmentIcpResult icp = RegisterByAssignment(
+            expected_in_face, points_in_rig, statistic.q_from_p, options_.statistic_icp);
+        if (icp.ok) {
+          outcome = match_under(icp.rig_from_face);
+        } else {
+          outcome.message = "ICP from the statistic pose: " + icp.message;
+        }
+      }
+    }
+    if (!outcome.ok) log += "; case 3: " + outcome.message;
+  }
+  result.match_count = outcome.match_count;
+  if (!outcome.ok) {
+    result.discarded = true;
+    result.message = log + "; frame discarded";
+    return result;
+  }
+  result.labelled = true;
+  result.tracking_case = served;
+  result.message = log;
+
+  std::vector<int> point_of_marker = outcome.point_of_marker;
+  HornAlignment fit = outcome.rigid_fit;
+  std::vector<char> taken(points, 0);
+  for (const int p : point_of_marker) {
+    if (p >= 0) taken[p] = 1;
+  }
+  // Markers the case's pose left unmatched are matched again under the pose of the matched rigid
+  // markers, which is better than the case's own (a fast turn, a coarse statistic pose).
+  {
+    std::vector<char> active(markers, 0);
+    for (int m = 0; m < markers; ++m) active[m] = point_of_marker[m] < 0 ? 1 : 0;
+    const std::vector<int> rematched = AssignToPredictions(
+        PredictInRig(fit.q_from_p, neutral_in_face_, prediction.displacement_in_face),
+        points_in_rig, options_.match_radius_mm, active, taken);
+    bool rigid_added = false;
+    for (int m = 0; m < markers; ++m) {
+      if (rematched[m] < 0) continue;
+      point_of_marker[m] = rematched[m];
+      taken[rematched[m]] = 1;
+      rigid_added = rigid_added || layout_.markers[m].group == kRigidGroup;
+    }
+    if (rigid_added) {
+      fit = fit_rigid(point_of_marker);
+      for (int p = 0; p < points; ++p) taken[p] = 0;
+      for (const int p : point_of_marker) {
+        if (p >= 0) taken[p] = 1;
+      }
+    }
+  }
+  const Rigid3& rig_from_face = fit.q_from_p;
+  const Rigid3 face_from_rig = rig_from_face.Inverse();
+  std::vector<TrackedMarkerState> states(markers, TrackedMarkerState::kMissing);
+  for (int m = 0; m < markers; ++m) {
+    if (point_of_marker[m] >= 0) states[m] = TrackedMarkerState::kMeasured;
+  }
+
+  // Knowledge-based recovery (NOTES.md 4.3) on face-frame positions.
+  const auto expected_in_face = [&](int m) {
+    return Eigen::Vector3d(neutral_in_face_[m] + prediction.displacement_in_face[m]);
+  };
+  // Unmatched points within the candidate radius of any of `lost` markers' predictions, nearest
+  // first, at most max_candidates.
+  const auto candidates_near = [&](const std::vector<int>& lost) {
+    std::vector<std::pair<double, int>> near;
+    for (int p = 0; p < points; ++p) {
+      if (taken[p]) continue;
+      const Eigen::Vector3d in_face = face_from_rig * points_in_rig[p];
+      double nearest = options_.recovery.candidate_radius_mm;
+      for (const int m : lost) nearest = std::min(nearest, (in_face - expected_in_face(m)).norm());
+      if (nearest < options_.recovery.candidate_radius_mm) near.push_back({nearest, p});
+    }
+    std::sort(near.begin(), near.end());
+    if (static_cast<int>(near.size()) > options_.recovery.max_candidates) {
+      near.resize(options_.recovery.max_candidates);
+    }
+    std::vector<int> candidates;
+    for (const auto& [distance, p] : near) candidates.push_back(p);
+    return candidates;
+  };
+  const auto recover = [&](int m, int p) {
+    point_of_marker[m] = p;
+    taken[p] = 1;
+    states[m] = TrackedMarkerState::kRecovered;
+  };
+  for (int e = 0; e < 2; ++e) {
+    if (!eyes_[e]) continue;
+    const EyeMarkers& eye = *eyes_[e];
+    // The canthi move little and are found first: a lost canthus takes the nearest unmatched
+    // point within the candidate radius of its prediction.
+    for (const int canthus : {eye.inner_canthus, eye.outer_canthus}) {
+      if (point_of_marker[canthus] >= 0) continue;
+      const std::vector<int> near = candidates_near({canthus});
+      if (!near.empty()) {
+        recover(canthus, near.front());
+        result.eye_recovered[e] = true;
+      }
+    }
+    if (point_of_marker[eye.inner_canthus] < 0 || point_of_marker[eye.outer_canthus] < 0) continue;
+    std::vector<int> lost;
+    for (const int lid : {eye.upper_lid, eye.lower_lid}) {
+      if (point_of_marker[lid] < 0) lost.push_back(lid);
+    }
+    if (lost.empty()) continue;
+    std::vector<int> candidate_points;
+    for (const int lid : {eye.upper_lid, eye.lower_lid}) {
+      if (point_of_marker[lid] >= 0) candidate_points.push_back(point_of_marker[lid]);
+    }
+    const int found_lids = static_cast<int>(candidate_points.size());
+    for (const int p : candidates_near(lost)) candidate_points.push_back(p);
+    if (candidate_points.size() < 2) continue;
+    std::vector<Eigen::Vector3d> candidates_in_face;
+    for (const int p : candidate_points)
+      candidates_in_face.push_back(face_from_rig * points_in_rig[p]);
+    const EyeRecovery lids =
+        RecoverEyeLids(face_from_rig * points_in_rig[point_of_marker[eye.inner_canthus]],
+                       face_from_rig * points_in_rig[point_of_marker[eye.outer_canthus]],
+                       candidates_in_face, options_.recovery);
+    if (!lids.ok) continue;
+    const int upper_point = candidate_points[lids.upper_lid];
+    const int lower_point = candidate_points[lids.lower_lid];
+    // A lid matched by prediction keeps its point: the recovery may only add the lost one.
+    if (found_lids > 0 &&
+        !(point_of_marker[eye.upper_lid] < 0 || point_of_marker[eye.upper_lid] == upper_point)) {
+      continue;
+    }
+    if (found_lids > 0 &&
+        !(point_of_marker[eye.lower_lid] < 0 || point_of_marker[eye.lower_lid] == lower_point)) {
+      continue;
+    }
+    if (point_of_marker[eye.upper_lid] < 0) recover(eye.upper_lid, upper_point);
+    if (point_of_marker[eye.lower_lid] < 0) recover(eye.lower_lid, lower_point);
+    result.eye_recovered[e] = true;
+  }
+  if (mouth_) {
+    const std::array<int, 6>& hexagon = *mouth_;
+    std::vector<int> lost;
+    std::vector<int> candidate_points;
+    for (const int m : hexagon) {
+      if (point_of_marker[m] < 0) {
+        lost.push_back(m);
+      } else {
+        candidate_points.push_back(point_of_marker[m]);
+      }
+    }
+    if (!lost.empty()) {
+      for (const int p : candidates_near(lost)) candidate_points.push_back(p);
+    }
+    if (!lost.empty() && candidate_points.size() >= 6) {
+      std::vector<Eigen::Vector3d> candidates_in_face;
+      for (const int p : candidate_points) {
+        candidates_in_face.push_back(face_from_rig * points_in_rig[p]);
+      }
+      std::array<Eigen::Vector3d, 6> predicted_in_face;
+      for (int v = 0; v < 6; ++v) predicted_in_face[v] = expected_in_face(hexagon[v]);
+      const MouthRecovery mouth =
+          RecoverMouth(candidates_in_face, predicted_in_face, options_.recovery);
+      bool consistent = mouth.ok;
+      for (int v = 0; v < 6 && consistent; ++v) {
+        const int m = hexagon[v];
+        consistent =
+            point_of_marker[m] < 0 || point_of_marker[m] == candidate_points[mouth.hexagon[v]];
+      }
+      if (consistent) {
+        for (int v = 0; v < 6; ++v) {
+          if (point_of_marker[hexagon[v]] < 0)
+            recover(hexagon[v], candidate_points[mouth.hexagon[v]]);
+        }
+        result.mouth_recovered = true;
+      }
+    }
+  }
+
+  result.rig_from_face = rig_from_face;
+  result.pose_rms_mm = fit.rms_residual;
+  for (const int m : rigid_) result.rigid_markers_used += point_of_marker[m] >= 0 ? 1 : 0;
+  for (int m = 0; m < markers; ++m) {
+    if (point_of_marker[m] < 0) continue;
+    TrackedMarker& marker = result.markers[m];
+    marker.state = states[m];
+    marker.point = point_of_marker[m];
+    marker.position_in_rig = points_in_rig[marker.point];
+    marker.displacement_in_face = face_from_rig * marker.position_in_rig - neutral_in_face_[m];
+  }
+  for (int e = 0; e < 2; ++e) {
+    if (!eyes_[e]) continue;
+    const TrackedMarker& upper = result.markers[eyes_[e]->upper_lid];
+    const TrackedMarker& lower = result.markers[eyes_[e]->lower_lid];
+    if (upper.valid() && lower.valid()) {
+      result.eyes[e] = ClassifyEye(layout_.NeutralLidDistance(*eyes_[e]), upper.position_in_rig,
+                                   lower.position_in_rig, options_.eye_status);
+    }
+  }
+  return result;
+}
+
+void Tracker::Commit(const TrackedFrame& result) {
+  if (static_cast<int>(result.markers.size()) != layout_.size()) {
+    throw BadInput("tracker: frame " + std::to_string(result.frame),
+                   "the result has " + std::to_string(result.markers.size()) +
+                       " markers, the template " + std::to_string(layout_.size()));
+  }
+  ++summary_.frames;
+  last_frame_ = result.frame;
+  if (!result.labelled) {
+    if (initialised()) {
+      ++summary_.discarded_frames;
+    } else {
+      ++summary_.unlabelled_frames;
+    }
+    last_case_.reset();
+    return;
+  }
+  if (result.tracking_case == TrackingCase::kInitial) {
+    initial_frame_ = result.frame;
+    summary_.initial_frame = result.frame;
+  } else {
+    ++summary_.cases[static_cast<int>(result.tracking_case)];
+  }
+  summary_.recoveries["eye"] +=
+      (result.eye_recovered[0] ? 1 : 0) + (result.eye_recovered[1] ? 1 : 0);
+  summary_.recoveries["mouth"] += result.mouth_recovered ? 1 : 0;
+  GoodFrame good;
+  good.frame = result.frame;
+  good.rig_from_face = result.rig_from_face;
+  good.displacement_in_face.resize(layout_.size());
+  for (int m = 0; m < layout_.size(); ++m) {
+    const TrackedMarker& marker = result.markers[m];
+    switch (marker.state) {
+      case TrackedMarkerState::kMissing:
+        ++summary_.missing_samples;
+        continue;
+      case TrackedMarkerState::kRecovered:
+        ++summary_.recovered_samples;
+        break;
+      default:
+        ++summary_.measured_samples;
+        break;
+    }
+    good.displacement_in_face[m] = marker.displacement_in_face;
+    last_displacement_in_face_[m] = marker.displacement_in_face;
+  }
+  history_.push_back(std::move(good));
+  if (history_.size() > 3) history_.pop_front();
+  last_case_ = result.tracking_case;
+}
+
+TrackerPrediction Tracker::PredictNext() const {
+  TrackerPrediction next;
+  next.search_radius_mm = options_.match_radius_mm;
+  if (!initialised()) {
+    next.reason = "no frame labelled yet";
+    return next;
+  }
+  const Prediction prediction = Predict(last_frame_ + 1);
+  next.positions_in_rig =
+      PredictInRig(prediction.rig_from_face, neutral_in_face_, prediction.displacement_in_face);
+  if (!last_case_) {
+    next.reason = "the last frame was discarded";
+    return next;
+  }
+  next.wants_full_frame = false;
+  return next;
+}
+
+}  // namespace facecap

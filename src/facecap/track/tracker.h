@@ -1,0 +1,212 @@
+#pragma once
+
+// The knowledge-based tracker (paper section 4, NOTES.md 4.1-4.4 and 5.2; issue 8): follows every
+// marker of the template through a take with a stable identity, separates the head's rigid
+// motion (rig_from_face) from the expression (each marker's displacement in the face frame), and
+// recovers lost eye and mouth markers.
+//
+// Per frame, after the initial stage has labelled a neutral frame (initial_labelling.h):
+//  Case 1: predict the head pose and every marker's displacement by Eq. 2 (motion_model.h) and
+//          match the points within match_radius_mm of the predictions, one to one (the match
+//          count is the number matched);
+//  Case 2: when the match count is below the threshold, the pose from the largest congruent
+//          triangle between the template's rigid markers and the points, then match again;
+//  Case 3: when that fails too, the pose from the statistic method (refined by assignment ICP,
+//          point_registration.h), then match again;
+//  otherwise the frame is discarded and tracking goes on from the last good state.
+// A case is accepted only when its match count reaches the threshold and Horn's method fits its
+// matched rigid markers. Then missing eye and mouth markers are recovered from unmatched points
+// (knowledge_recovery.h, NOTES.md 4.3), the head pose is re-estimated by Horn's method from all
+// matched rigid markers, and the displacements follow as position in the face frame minus the
+// neutral position. The paper also drops a frame whose lost markers cannot all be recovered;
+// here such markers are reported missing and the rest of the frame is kept, since an occluded
+// marker would otherwise cost every frame it is hidden in.
+//
+// Identities never swap: every match is a one-to-one gated assignment, and a marker that is not
+// seen keeps its identity and is reported missing (never invented); it is matched again when a
+// point reappears within the gate of its prediction (the last displacement carried by the
+// current pose).
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "facecap/face/eye_status.h"
+#include "facecap/geometry/congruent_triangles.h"
+#include "facecap/geometry/rigid3.h"
+#include "facecap/geometry/statistic_alignment.h"
+#include "facecap/track/initial_labelling.h"
+#include "facecap/track/knowledge_recovery.h"
+#include "facecap/track/marker_template.h"
+#include "facecap/track/motion_model.h"
+#include "facecap/track/point_registration.h"
+
+namespace facecap {
+
+// Which procedure served a frame (head_pose.csv's `case`): 0 the initial stage, 1-3 the paper's
+// cases (NOTES.md 4.4).
+enum class TrackingCase { kInitial = 0, kKinematic = 1, kCongruentTriangle = 2, kStatistic = 3 };
+
+struct TrackerOptions {
+  MotionModelOptions motion;  // cycle_time_s: 1 / frame rate.
+  InitialLabellingOptions initial;
+  // Case 2: support 4 rejects chance congruences with non-rigid points, at the price of needing
+  // four rigid markers in view.
+  CongruentTriangleOptions triangle = [] {
+    CongruentTriangleOptions options;
+    options.min_support = 4;
+    return options;
+  }();
+  StatisticAlignmentOptions statistic;
+  AssignmentIcpOptions statistic_icp;
+  RecoveryOptions recovery;
+  EyeStatusOptions eye_status;
+
+  // The neighbourhood of a prediction in which a point is taken as its marker (mm).
+  double match_radius_mm = 4.0;
+  // The match-count threshold, as a share of the template's markers.
+  double min_match_fraction = 0.5;
+  // A case is accepted only with this many matched rigid markers whose Horn fit has at most
+  // max_rigid_rms_mm RMS residual; a rigid match off by more than rigid_outlier_mm from the
+  // fit is dropped as a wrong match.
+  int min_rigid_matches = 3;
+  double max_rigid_rms_mm = 1.5;
+  double rigid_outlier_mm = 2.5;
+
+  void Check() const;  // Throws facecap::Error (kBadInput) naming the bad field.
+};
+
+enum class TrackedMarkerState {
+  kMissing,    // Not seen in this frame: no position.
+  kMeasured,   // Matched to a reconstructed point.
+  kRecovered,  // Found by the knowledge-based recovery (NOTES.md 4.3).
+  kFilled,     // Interpolated across a short gap (gap_filling.h), flagged as such.
+};
+
+std::string_view TrackedMarkerStateName(TrackedMarkerState state);
+
+struct TrackedMarker {
+  TrackedMarkerState state = TrackedMarkerState::kMissing;
+  Eigen::Vector3d position_in_rig = Eigen::Vector3d::Zero();
+  // Position in the face frame minus the neutral position (mm).
+  Eigen::Vector3d displacement_in_face = Eigen::Vector3d::Zero();
+  int point = -1;  // Index into the frame's points; -1 unless measured or recovered.
+
+  bool valid() const { return state != TrackedMarkerState::kMissing; }
+};
+
+struct TrackedFrame {
+  int frame = 0;
+  double time_s = 0.0;
+  // False before the initial stage succeeded and for discarded frames.
+  bool labelled = false;
+  bool discarded = false;  // Tracking had started and no case served.
+  TrackingCase tracking_case = TrackingCase::kInitial;
+  std::string message;  // Why a frame is not labelled; which cases failed and why.
+  int point_count = 0;
+  // Match count of the case that served (of the last one tried when discarded).
+  int match_count = 0;
+  int match_threshold = 0;
+  Rigid3 rig_from_face;                // Horn's method on the labelled rigid markers.
+  double pose_rms_mm = 0.0;            // Its RMS residual.
+  int rigid_markers_used = 0;          // In that fit.
+  std::vector<TrackedMarker> markers;  // In template order.
+  // Per eye (index 0 the subject's left, 1 the right): nullopt unless both lids are labelled.
+  std::array<std::optional<EyeStatus>, 2> eyes;
+  // Recovery events: an eye (0 left, 1 right) or the mouth that had markers recovered.
+  std::array<bool, 2> eye_recovered = {false, false};
+  bool mouth_recovered = false;
+
+  int CountState(TrackedMarkerState state) const;
+};
+
+struct TrackingSummary {
+  int frames = 0;
+  int initial_frame = -1;     // The frame the initial stage labelled; -1 while none.
+  int unlabelled_frames = 0;  // Frames before it.
+  int discarded_frames = 0;
+  std::map<int, int> cases = {{1, 0}, {2, 0}, {3, 0}};  // Frames served, keyed by case.
+  // Recovery events (frames x eyes with markers recovered, frames with mouth markers recovered).
+  std::map<std::string, int> recoveries = {{"eye", 0}, {"mouth", 0}};
+  int64_t measured_samples = 0;
+  int64_t recovered_samples = 0;
+  int64_t missing_samples = 0;  // Marker-frames of labelled frames with no position.
+};
+
+// The speed hook (issue 8 item 9): where the next frame's markers are expected, so that the
+// detector examines windows around their projections only (NOTES.md 7).
+struct TrackerPrediction {
+  // True when the detector should examine the whole frame: before the initial stage and after a
+  // discarded frame. Within a frame, when Case 1 does not serve the window-mode detections, the
+  // pipeline evaluates the full frame's detections instead (Tracker::Evaluate, then Commit).
+  bool wants_full_frame = true;
+  std::string reason;  // Why the whole frame, when it is wanted.
+  // Predicted position of every marker (template order) in the rig frame; empty before the
+  // initial stage.
+  std::vector<Eigen::Vector3d> positions_in_rig;
+  double search_radius_mm = 0.0;  // The match radius: a window must hold this sphere.
+};
+
+class Tracker {
+ public:
+  // Throws facecap::Error (kBadInput) for an invalid template or options.
+  explicit Tracker(MarkerTemplate layout, const TrackerOptions& options = {});
+
+  // Evaluate then Commit.
+  TrackedFrame Track(int frame, double time_s, std::span<const Eigen::Vector3d> points_in_rig);
+
+  // The result of one frame without changing the tracker's state, so that the pipeline can
+  // evaluate window-mode detections, and when Case 1 did not serve, evaluate the full frame's
+  // detections instead before committing one of them.
+  TrackedFrame Evaluate(int frame, double time_s,
+                        std::span<const Eigen::Vector3d> points_in_rig) const;
+  // Makes `result` (from Evaluate on this tracker's current state) the latest frame.
+  void Commit(const TrackedFrame& result);
+
+  TrackerPrediction PredictNext() const;
+
+  bool initialised() const { return initial_frame_ >= 0; }
+  const MarkerTemplate& layout() const { return layout_; }
+  const TrackerOptions& options() const { return options_; }
+  const TrackingSummary& summary() const { return summary_; }
+
+ private:
+  struct GoodFrame {
+    int frame = 0;
+    Rigid3 rig_from_face;
+    std::vector<std::optional<Eigen::Vector3d>> displacement_in_face;
+  };
+  struct Prediction {
+    Rigid3 rig_from_face;
+    std::vector<Eigen::Vector3d> displacement_in_face;
+  };
+
+  Prediction Predict(int frame) const;
+  TrackedFrame EvaluateInitial(int frame, double time_s,
+                               std::span<const Eigen::Vector3d> points_in_rig) const;
+
+  MarkerTemplate layout_;
+  TrackerOptions options_;
+  std::vector<Eigen::Vector3d> neutral_in_face_;
+  std::vector<int> rigid_;
+  std::optional<EyeMarkers> eyes_[2];
+  std::optional<std::array<int, 6>> mouth_;
+
+  int initial_frame_ = -1;
+  int last_frame_ = -1;
+  std::optional<TrackingCase> last_case_;  // nullopt: the last frame was not labelled.
+  std::deque<GoodFrame> history_;          // The last three labelled frames, oldest first.
+  // Per marker: its displacement when last seen, the prediction for a marker lost for longer
+  // than the history holds.
+  std::vector<Eigen::Vector3d> last_displacement_in_face_;
+  TrackingSummary summary_;
+};
+
+}  // namespace facecap
