@@ -1,1 +1,301 @@
+#include "facecap/track/tracker.h"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "facecap/geometry/rotation.h"
+#include "facecap/track/synthetic_take.h"
+
+namespace facecap {
+namespace {
+
+constexpr double kFps = 30.0;
+
+struct TakeResult {
+  std::vector<TrackedFrame> frames;
+  std::vector<ScriptedFrame> truth;
+  int wrong_labels = 0;       // Labelled with a point that is not the marker's own.
+  int labels_off = 0;         // Labelled more than 1.5 mm from the truth marker.
+  int labelled_samples = 0;
+  int hidden_but_labelled = 0;
+  double rotation_error_sq_deg = 0.0;
+  double translation_error_sq_mm = 0.0;
+  int posed_frames = 0;
+
+  double RotationRmsDeg() const { return std::sqrt(rotation_error_sq_deg / posed_frames); }
+  double TranslationRmsMm() const { return std::sqrt(translation_error_sq_mm / posed_frames); }
+};
+
+TakeResult RunTake(Tracker& tracker, const TakeScript& script, int frame_count) {
+  TakeResult take;
+  for (int f = 0; f < frame_count; ++f) {
+    ScriptedFrame truth = MakeScriptedFrame(tracker.layout(), script, f);
+    TrackedFrame result = tracker.Track(f, f / kFps, truth.points_in_rig);
+    if (result.labelled) {
+      ++take.posed_frames;
+      const double angle = RotationAngleBetween(result.rig_from_face.RotationQuaternion(),
+                                                truth.rig_from_face.RotationQuaternion());
+      take.rotation_error_sq_deg += std::pow(angle * 180 / M_PI, 2);
+      take.translation_error_sq_mm +=
+          (result.rig_from_face.translation - truth.rig_from_face.translation).squaredNorm();
+      for (int m = 0; m < tracker.layout().size(); ++m) {
+        const TrackedMarker& marker = result.markers[m];
+        if (!marker.valid()) continue;
+        ++take.labelled_samples;
+        if (truth.hidden[m]) ++take.hidden_but_labelled;
+        if (truth.marker_of_point[marker.point] != m) {
+          if (take.wrong_labels < 5) {
+            std::printf("frame %d marker %d labelled with %d, case %d, %s\n", f, m,
+                        truth.marker_of_point[marker.point], int(result.tracking_case),
+                        result.message.c_str());
+          }
+          ++take.wrong_labels;
+        }
+        if ((marker.position_in_rig - truth.truth_in_rig[m]).norm() > 1.5) ++take.labels_off;
+      }
+    }
+    take.frames.push_back(std::move(result));
+    take.truth.push_back(std::move(truth));
+  }
+  return take;
+}
+
+TrackerOptions Options() {
+  TrackerOptions options;
+  options.motion.cycle_time_s = 1.0 / kFps;
+  return options;
+}
+
+void ExpectAllLabelsRight(const TakeResult& take) {
+  EXPECT_EQ(take.wrong_labels, 0);
+  EXPECT_EQ(take.labels_off, 0);
+  EXPECT_EQ(take.hidden_but_labelled, 0);
+}
+
+// A smooth head motion: yaw, pitch and roll swinging, the head drifting.
+Rigid3 SmoothPose(int frame) {
+  const double s = frame / kFps;
+  return HeadPose(20 * std::sin(0.8 * s), 8 * std::sin(0.6 * s), 5 * std::sin(0.5 * s),
+                  {30 * std::sin(0.4 * s), 10 * std::sin(0.7 * s), 20 * std::sin(0.3 * s)});
+}
+
+TEST(TrackerTest, SmoothMotionIsServedByCaseOneAndHornIsExactWithoutNoise) {
+  Tracker tracker(MakeTestTemplate(), Options());
+  TakeScript script;
+  script.rig_from_face = SmoothPose;
+  script.expression = [](int f) { return TestExpression{0.5 - 0.5 * std::cos(f * 0.1)}; };
+  const TakeResult take = RunTake(tracker, script, 60);
+  ExpectAllLabelsRight(take);
+  EXPECT_EQ(take.frames[0].tracking_case, TrackingCase::kInitial);
+  EXPECT_EQ(tracker.summary().cases.at(1), 59);
+  EXPECT_EQ(tracker.summary().missing_samples, 0);
+  EXPECT_LT(take.RotationRmsDeg(), 1e-9);
+  EXPECT_LT(take.TranslationRmsMm(), 1e-9);
+  // Displacements are the expression's, in the face frame, exactly.
+  const std::vector<Eigen::Vector3d> expected =
+      ExpressionDisplacements(tracker.layout(), script.expression(59));
+  for (int m = 0; m < tracker.layout().size(); ++m) {
+    EXPECT_LT((take.frames[59].markers[m].displacement_in_face - expected[m]).norm(), 1e-9);
+  }
+}
+
+TEST(TrackerTest, SuddenJumpIsServedByCaseTwo) {
+  Tracker tracker(MakeTestTemplate(), Options());
+  TakeScript script;
+  script.rig_from_face = [](int f) {
+    return f < 10 ? HeadPose(0, 0, 0) : HeadPose(15, -5, 0, {30, 15, -20});
+  };
+  script.noise_mm = 0.05;
+  script.spurious_points = 2;
+  const TakeResult take = RunTake(tracker, script, 15);
+  ExpectAllLabelsRight(take);
+  EXPECT_EQ(take.frames[10].tracking_case, TrackingCase::kCongruentTriangle)
+      << take.frames[10].message;
+  EXPECT_NE(take.frames[10].message.find("case 1: match count"), std::string::npos);
+  EXPECT_EQ(take.frames[10].CountState(TrackedMarkerState::kMissing), 0);
+  EXPECT_EQ(take.frames[11].tracking_case, TrackingCase::kKinematic);
+  EXPECT_EQ(tracker.summary().cases.at(2), 1);
+}
+
+TEST(TrackerTest, TooFewRigidMarkersForATriangleGoToCaseThree) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  Tracker tracker(layout, Options());
+  TakeScript script;
+  script.rig_from_face = [](int f) {
+    return f < 10 ? HeadPose(0, 0, 0) : HeadPose(-12, 6, 3, {-25, 10, 15});
+  };
+  script.noise_mm = 0.05;
+  // At the jump only three rigid markers are seen: no congruent triangle has the support of a
+  // fourth rigid marker.
+  const std::vector<int> rigid = layout.RigidIndices();
+  script.hidden = [rigid](int m, int f) {
+    return f == 10 && (m == rigid[1] || m == rigid[2] || m == rigid[4] || m == rigid[5]);
+  };
+  const TakeResult take = RunTake(tracker, script, 14);
+  ExpectAllLabelsRight(take);
+  EXPECT_EQ(take.frames[10].tracking_case, TrackingCase::kStatistic) << take.frames[10].message;
+  EXPECT_NE(take.frames[10].message.find("case 2: no congruent triangle"), std::string::npos)
+      << take.frames[10].message;
+  EXPECT_EQ(take.frames[10].CountState(TrackedMarkerState::kMissing), 4);
+  EXPECT_EQ(take.frames[10].rigid_markers_used, 3);
+  // The four come back under their own names.
+  EXPECT_EQ(take.frames[11].CountState(TrackedMarkerState::kMissing), 0);
+  EXPECT_EQ(tracker.summary().cases.at(3), 1);
+}
+
+TEST(TrackerTest, DiscardsAFrameNothingExplainsThenGoesOnFromTheLastGoodState) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  Tracker tracker(layout, Options());
+  TakeScript script;
+  script.rig_from_face = SmoothPose;
+  script.noise_mm = 0.05;
+  // Frame 12 sees only five markers.
+  script.hidden = [](int m, int f) { return f == 12 && m % 10 != 0; };
+  TakeResult take = RunTake(tracker, script, 12);
+  EXPECT_FALSE(tracker.PredictNext().wants_full_frame);
+  const TakeResult rest = [&] {
+    TakeResult more = RunTake(tracker, script, 0);
+    for (int f = 12; f < 20; ++f) {
+      ScriptedFrame truth = MakeScriptedFrame(layout, script, f);
+      more.frames.push_back(tracker.Track(f, f / kFps, truth.points_in_rig));
+      more.truth.push_back(std::move(truth));
+      if (f == 12) {
+        const TrackerPrediction next = tracker.PredictNext();
+        EXPECT_TRUE(next.wants_full_frame);
+        EXPECT_FALSE(next.reason.empty());
+      }
+    }
+    return more;
+  }();
+  const TrackedFrame& discarded = rest.frames[0];
+  EXPECT_TRUE(discarded.discarded);
+  EXPECT_FALSE(discarded.labelled);
+  EXPECT_NE(discarded.message.find("frame discarded"), std::string::npos) << discarded.message;
+  EXPECT_EQ(tracker.summary().discarded_frames, 1);
+  for (size_t i = 1; i < rest.frames.size(); ++i) {
+    const TrackedFrame& frame = rest.frames[i];
+    ASSERT_TRUE(frame.labelled) << frame.message;
+    for (int m = 0; m < layout.size(); ++m) {
+      ASSERT_TRUE(frame.markers[m].valid());
+      EXPECT_EQ(rest.truth[i].marker_of_point[frame.markers[m].point], m);
+    }
+  }
+}
+
+TEST(TrackerTest, InitialStageTriesTheNextFramesUntilOneCanBeLabelled) {
+  Tracker tracker(MakeTestTemplate(), Options());
+  TakeScript script;
+  script.hidden = [](int m, int f) { return f < 3 && m % 2 == 0; };
+  script.noise_mm = 0.05;
+  EXPECT_TRUE(tracker.PredictNext().wants_full_frame);
+  const TakeResult take = RunTake(tracker, script, 6);
+  for (int f = 0; f < 3; ++f) {
+    EXPECT_FALSE(take.frames[f].labelled);
+    EXPECT_FALSE(take.frames[f].discarded);
+    EXPECT_NE(take.frames[f].message.find("trying the next frame"), std::string::npos);
+  }
+  EXPECT_TRUE(take.frames[3].labelled);
+  EXPECT_EQ(tracker.summary().initial_frame, 3);
+  EXPECT_EQ(tracker.summary().unlabelled_frames, 3);
+  ExpectAllLabelsRight(take);
+}
+
+TEST(TrackerTest, EvaluateLeavesTheStateAndPredictionsLeadTheDetector) {
+  Tracker tracker(MakeTestTemplate(), Options());
+  TakeScript script;
+  script.rig_from_face = SmoothPose;
+  RunTake(tracker, script, 10);
+  const TrackerPrediction next = tracker.PredictNext();
+  ASSERT_EQ(next.positions_in_rig.size(), 50u);
+  const ScriptedFrame truth = MakeScriptedFrame(tracker.layout(), script, 10);
+  for (int m = 0; m < 50; ++m) {
+    EXPECT_LT((next.positions_in_rig[m] - truth.truth_in_rig[m]).norm(), 0.5 * next.search_radius_mm);
+  }
+  const TrackedFrame first = tracker.Evaluate(10, 10 / kFps, truth.points_in_rig);
+  const TrackedFrame again = tracker.Evaluate(10, 10 / kFps, truth.points_in_rig);
+  EXPECT_EQ(first.rig_from_face.translation, again.rig_from_face.translation);
+  EXPECT_EQ(tracker.summary().frames, 10);
+  tracker.Commit(first);
+  EXPECT_EQ(tracker.summary().frames, 11);
+  EXPECT_THROW(tracker.Evaluate(10, 10 / kFps, truth.points_in_rig), Error);
+}
+
+// A scripted 300-frame take: head rotations up to 35 degrees, 60 mm translations, a fast turn
+// at 250 deg/s, talking, smiling, brows and blinks, 0.1 mm noise, markers hidden for 5-20
+// frames, spurious points.
+TakeScript StressScript(const MarkerTemplate& layout) {
+  TakeScript script;
+  script.rig_from_face = [](int f) {
+    const double s = f / kFps;
+    double yaw = 35 * std::sin(0.5 * s);
+    // Frames 200-220: a fast turn, 250 deg/s over 8 frames and back over 8.
+    if (f >= 200 && f < 208) yaw += 250.0 / kFps * (f - 200);
+    if (f >= 208 && f < 216) yaw += 250.0 / kFps * (216 - f);
+    return HeadPose(yaw, 20 * std::sin(0.37 * s), 15 * std::sin(0.29 * s),
+                    {60 * std::sin(0.21 * s), 25 * std::sin(0.33 * s), 40 * std::sin(0.17 * s)});
+  };
+  script.expression = [](int f) {
+    TestExpression e;
+    e.mouth_open = f > 30 && f < 150 ? 0.5 - 0.5 * std::cos((f - 30) * 0.35) : 0.0;
+    e.smile = f > 120 ? 0.5 - 0.5 * std::cos((f - 120) * 0.05) : 0.0;
+    e.brow_raise = 0.5 - 0.5 * std::cos(f * 0.07);
+    // Blinks of 5 frames (about 170 ms).
+    const int phase = f % 60;
+    const double blink = phase >= 40 && phase < 45 ? std::sin((phase - 39) * M_PI / 6) : 0.0;
+    e.blink_left = blink;
+    e.blink_right = blink;
+    return e;
+  };
+  script.noise_mm = 0.1;
+  script.spurious_points = 3;
+  const int cheek = layout.IndexOf("cheek_middle_left");
+  const int brow = layout.IndexOf("brow_outer_right");
+  const int chin = layout.IndexOf("chin_centre");
+  const int temple = layout.IndexOf("temple_left");
+  script.hidden = [=](int m, int f) {
+    return (m == cheek && f >= 50 && f < 70) || (m == brow && f >= 90 && f < 95) ||
+           (m == chin && f >= 130 && f < 142) || (m == temple && f >= 230 && f < 245);
+  };
+  script.seed = 11;
+  return script;
+}
+
+TEST(TrackerTest, IdentitiesNeverSwapOverAScriptedTakeAndGapsAreReportedMissing) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  Tracker tracker(layout, Options());
+  const TakeScript script = StressScript(layout);
+  const TakeResult take = RunTake(tracker, script, 300);
+  ExpectAllLabelsRight(take);
+  const TrackingSummary& summary = tracker.summary();
+  EXPECT_EQ(summary.discarded_frames, 0);
+  EXPECT_EQ(summary.initial_frame, 0);
+  EXPECT_GT(summary.cases.at(2), 0);  // The fast turn's onset and stop.
+  EXPECT_LT(take.RotationRmsDeg(), 0.1);
+  EXPECT_LT(take.TranslationRmsMm(), 0.2);
+  // Hidden markers are missing, and each is back in the frame it reappears.
+  int missing = 0;
+  for (int f = 0; f < 300; ++f) {
+    for (int m = 0; m < layout.size(); ++m) {
+      if (take.truth[f].hidden[m]) {
+        EXPECT_EQ(take.frames[f].markers[m].state, TrackedMarkerState::kMissing);
+        ++missing;
+      } else if (f > 0 && take.truth[f - 1].hidden[m]) {
+        EXPECT_TRUE(take.frames[f].markers[m].valid()) << "marker " << m << " frame " << f;
+      }
+    }
+  }
+  EXPECT_EQ(missing, 20 + 5 + 12 + 15);
+  EXPECT_EQ(take.labelled_samples, 300 * 50 - missing - summary.missing_samples + missing);
+  std::printf("scripted 300-frame take: %d labelled samples, %d wrong, rotation RMS %.4f deg, "
+              "translation RMS %.4f mm, cases 1/2/3 = %d/%d/%d, recoveries eye %d mouth %d, "
+              "missing samples %lld\n",
+              take.labelled_samples, take.wrong_labels, take.RotationRmsDeg(),
+              take.TranslationRmsMm(), summary.cases.at(1), summary.cases.at(2),
+              summary.cases.at(3), summary.recoveries.at("eye"), summary.recoveries.at("mouth"),
+              static_cast<long long>(summary.missing_samples));
+}
+
+}  // namespace
+}  // namespace facecap
