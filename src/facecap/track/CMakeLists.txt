@@ -1,6 +1,6 @@
 facecap_library(track
   SOURCES motion_model.cc marker_template.cc assignment.cc point_registration.cc
-          initial_labelling.cc knowledge_recovery.cc tracker.cc gap_filling.cc tracking_output.cc
+          initial_labelling.cc tracker.cc gap_filling.cc tracking_output.cc
   DEPS facecap_geometry facecap_face facecap_io)
 # Scripted synthetic takes with ground truth for the tests and the benchmark.
 facecap_library(track_testing SOURCES synthetic_take.cc DEPS facecap_track)
@@ -8,7 +8,7 @@ facecap_test(track motion_model_test)
 facecap_test(track marker_template_test DEPS facecap_track_testing)
 facecap_test(track assignment_test)
 facecap_test(track initial_labelling_test DEPS facecap_track_testing)
-facecap_test(track knowledge_recovery_test)
+facecap_test(track tracker_recovery_test DEPS facecap_track_testing)
 facecap_test(track tracker_test DEPS facecap_track_testing)
 facecap_test(track gap_filling_test DEPS facecap_track_testing)
 facecap_test(track tracking_output_test DEPS facecap_track_testing)

@@ -37,7 +37,8 @@ TEST(InitialLabellingTest, LabelsANeutralFaceTurnedThirtyDegreesWithMissingAndSp
     EXPECT_LT(labelling.rms_residual_mm, 0.3);
     // The head pose from the rigid markers, against the truth.
     EXPECT_LT(RotationAngleBetween(labelling.rig_from_face.RotationQuaternion(),
-                                   pose.RotationQuaternion()) * 180 / M_PI,
+                                   pose.RotationQuaternion()) *
+                  180 / M_PI,
               0.2);
     EXPECT_LT((labelling.rig_from_face.translation - pose.translation).norm(), 0.3);
   }
@@ -60,7 +61,8 @@ TEST(InitialLabellingTest, SaysWhyAFrameCannotBeLabelled) {
   const MarkerTemplate layout = MakeTestTemplate();
   TakeScript few;
   few.hidden = [](int marker, int) { return marker % 3 == 0; };
-  const InitialLabelling too_few = LabelInitialFrame(layout, MakeScriptedFrame(layout, few, 0).points_in_rig);
+  const InitialLabelling too_few =
+      LabelInitialFrame(layout, MakeScriptedFrame(layout, few, 0).points_in_rig);
   EXPECT_EQ(too_few.status, LabellingStatus::kTooFewPoints);
   EXPECT_NE(too_few.message.find("points for 50 markers"), std::string::npos) << too_few.message;
 

@@ -111,10 +111,10 @@ std::vector<Eigen::Vector3d> ExpressionDisplacements(const MarkerTemplate& layou
              Eigen::Vector3d(side * 1.5, 1.0, 0) * expression.smile;
         break;
       case MarkerRole::kUpperLid:
-        d.y() -= 6.5 * (side > 0 ? expression.blink_left : expression.blink_right);
+        d.y() -= 4.5 * (side > 0 ? expression.blink_left : expression.blink_right);
         break;
       case MarkerRole::kLowerLid:
-        d.y() += 0.5 * (side > 0 ? expression.blink_left : expression.blink_right);
+        d.y() += 2.5 * (side > 0 ? expression.blink_left : expression.blink_right);
         break;
       default:
         break;

@@ -30,7 +30,16 @@ std::vector<Eigen::Vector3d> PredictInRig(const Rigid3& rig_from_face,
   return predictions;
 }
 
+constexpr int kNeighbours = 4;
+
 }  // namespace
+
+void RecoveryOptions::Check() const {
+  const std::string where = "recovery options";
+  if (!(candidate_radius_mm > 0)) throw BadInput(where + ": candidate_radius_mm", "must be > 0");
+  if (max_candidates < 2) throw BadInput(where + ": max_candidates", "must be >= 2");
+  mouth.Check();
+}
 
 void TrackerOptions::Check() const {
   motion.Check();
@@ -78,7 +87,28 @@ Tracker::Tracker(MarkerTemplate layout, const TrackerOptions& options)
   eyes_[0] = layout_.Eye(Side::kLeft);
   eyes_[1] = layout_.Eye(Side::kRight);
   mouth_ = layout_.MouthHexagon();
+  if (mouth_) {
+    std::array<Eigen::Vector2d, 6> hexagon;
+    for (int v = 0; v < 6; ++v) {
+      hexagon[v] = ProjectOntoFacePlane(neutral_in_face_[(*mouth_)[v]]);
+    }
+    mouth_orientation_ = TwiceSignedArea(hexagon) > 0 ? PolygonOrientation::kCounterClockwise
+                                                      : PolygonOrientation::kClockwise;
+  }
   last_displacement_in_face_.assign(layout_.size(), Eigen::Vector3d::Zero());
+  neighbours_.resize(layout_.size());
+  neighbour_displacement_when_seen_.resize(layout_.size());
+  for (int m = 0; m < layout_.size(); ++m) {
+    std::vector<std::pair<double, int>> by_distance;
+    for (int n = 0; n < layout_.size(); ++n) {
+      if (n != m) by_distance.push_back({(neutral_in_face_[n] - neutral_in_face_[m]).norm(), n});
+    }
+    std::sort(by_distance.begin(), by_distance.end());
+    for (int k = 0; k < std::min<int>(kNeighbours, by_distance.size()); ++k) {
+      neighbours_[m].push_back(by_distance[k].second);
+    }
+    neighbour_displacement_when_seen_[m].resize(neighbours_[m].size());
+  }
 }
 
 TrackedFrame Tracker::Track(int frame, double time_s,
@@ -103,17 +133,34 @@ Tracker::Prediction Tracker::Predict(int frame) const {
   Prediction prediction;
   prediction.rig_from_face = EstimatePoseMotion(poses, options_.motion).Predict(horizon_s);
   prediction.displacement_in_face.resize(layout_.size());
+  std::vector<char> seen(layout_.size(), 0);
   std::vector<Eigen::Vector3d> displacements;
   for (int m = 0; m < layout_.size(); ++m) {
     displacements.clear();
     for (int k = size - 1; k >= size - run && history_[k].displacement_in_face[m]; --k) {
       displacements.insert(displacements.begin(), *history_[k].displacement_in_face[m]);
     }
+    if (displacements.empty()) continue;
+    seen[m] = 1;
     prediction.displacement_in_face[m] =
-        displacements.empty()
-            ? last_displacement_in_face_[m]
-            : EstimateVectorMotion<Eigen::Vector3d>(displacements, options_.motion)
-                  .Predict(horizon_s);
+        EstimateVectorMotion<Eigen::Vector3d>(displacements, options_.motion).Predict(horizon_s);
+  }
+  // A marker not seen in the last labelled frame: its last displacement, plus the mean motion of
+  // its neighbours since then.
+  for (int m = 0; m < layout_.size(); ++m) {
+    if (seen[m]) continue;
+    Eigen::Vector3d neighbour_motion = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (size_t k = 0; k < neighbours_[m].size(); ++k) {
+      const int n = neighbours_[m][k];
+      const std::optional<Eigen::Vector3d>& then = neighbour_displacement_when_seen_[m][k];
+      if (!seen[n] || !then) continue;
+      neighbour_motion += prediction.displacement_in_face[n] - *then;
+      ++count;
+    }
+    prediction.displacement_in_face[m] =
+        last_displacement_in_face_[m] +
+        (count > 0 ? Eigen::Vector3d(neighbour_motion / count) : Eigen::Vector3d::Zero());
   }
   return prediction;
 }
@@ -372,6 +419,9 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     taken[p] = 1;
     states[m] = TrackedMarkerState::kRecovered;
   };
+  const auto in_plane = [&](int p) {
+    return ProjectOntoFacePlane(face_from_rig * points_in_rig[p]);
+  };
   for (int e = 0; e < 2; ++e) {
     if (!eyes_[e]) continue;
     const EyeMarkers& eye = *eyes_[e];
@@ -386,74 +436,72 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       }
     }
     if (point_of_marker[eye.inner_canthus] < 0 || point_of_marker[eye.outer_canthus] < 0) continue;
-    std::vector<int> lost;
-    for (const int lid : {eye.upper_lid, eye.lower_lid}) {
-      if (point_of_marker[lid] < 0) lost.push_back(lid);
-    }
-    if (lost.empty()) continue;
+    const int upper = point_of_marker[eye.upper_lid];
+    const int lower = point_of_marker[eye.lower_lid];
+    // The upper lid lies above the lower in the face frame: a prediction that says otherwise
+    // matched them crosswise, and both are decided again.
+    const bool crossed = upper >= 0 && lower >= 0 && in_plane(upper).y() <= in_plane(lower).y();
+    if (upper >= 0 && lower >= 0 && !crossed) continue;
     std::vector<int> candidate_points;
-    for (const int lid : {eye.upper_lid, eye.lower_lid}) {
-      if (point_of_marker[lid] >= 0) candidate_points.push_back(point_of_marker[lid]);
+    for (const int p : {upper, lower}) {
+      if (p >= 0) candidate_points.push_back(p);
     }
-    const int found_lids = static_cast<int>(candidate_points.size());
-    for (const int p : candidates_near(lost)) candidate_points.push_back(p);
-    if (candidate_points.size() < 2) continue;
-    std::vector<Eigen::Vector3d> candidates_in_face;
-    for (const int p : candidate_points)
-      candidates_in_face.push_back(face_from_rig * points_in_rig[p]);
-    const EyeRecovery lids =
-        RecoverEyeLids(face_from_rig * points_in_rig[point_of_marker[eye.inner_canthus]],
-                       face_from_rig * points_in_rig[point_of_marker[eye.outer_canthus]],
-                       candidates_in_face, options_.recovery);
-    if (!lids.ok) continue;
-    const int upper_point = candidate_points[lids.upper_lid];
-    const int lower_point = candidate_points[lids.lower_lid];
-    // A lid matched by prediction keeps its point: the recovery may only add the lost one.
-    if (found_lids > 0 &&
-        !(point_of_marker[eye.upper_lid] < 0 || point_of_marker[eye.upper_lid] == upper_point)) {
+    for (const int p : candidates_near({eye.upper_lid, eye.lower_lid}))
+      candidate_points.push_back(p);
+    std::vector<Eigen::Vector2d> candidates;
+    for (const int p : candidate_points) candidates.push_back(in_plane(p));
+    const std::optional<EyeLids> lids =
+        FindEyeLids(in_plane(point_of_marker[eye.inner_canthus]),
+                    in_plane(point_of_marker[eye.outer_canthus]), candidates);
+    if (!lids) {
+      // No convex quadrangle: a crossed pair is not trusted, the lids are reported missing.
+      if (crossed) {
+        for (const int lid : {eye.upper_lid, eye.lower_lid}) {
+          taken[point_of_marker[lid]] = 0;
+          point_of_marker[lid] = -1;
+          states[lid] = TrackedMarkerState::kMissing;
+        }
+      }
       continue;
     }
-    if (found_lids > 0 &&
-        !(point_of_marker[eye.lower_lid] < 0 || point_of_marker[eye.lower_lid] == lower_point)) {
-      continue;
+    for (const int p : {upper, lower}) {
+      if (p >= 0) taken[p] = 0;
     }
-    if (point_of_marker[eye.upper_lid] < 0) recover(eye.upper_lid, upper_point);
-    if (point_of_marker[eye.lower_lid] < 0) recover(eye.lower_lid, lower_point);
-    result.eye_recovered[e] = true;
+    for (const auto& [lid, point] : {std::pair{eye.upper_lid, candidate_points[lids->upper]},
+                                     std::pair{eye.lower_lid, candidate_points[lids->lower]}}) {
+      if (point_of_marker[lid] == point) {
+        taken[point] = 1;
+      } else {
+        recover(lid, point);
+        result.eye_recovered[e] = true;
+      }
+    }
   }
   if (mouth_) {
     const std::array<int, 6>& hexagon = *mouth_;
     std::vector<int> lost;
-    std::vector<int> candidate_points;
-    for (const int m : hexagon) {
-      if (point_of_marker[m] < 0) {
-        lost.push_back(m);
+    std::array<std::optional<Eigen::Vector2d>, 6> found;
+    for (int v = 0; v < 6; ++v) {
+      if (point_of_marker[hexagon[v]] < 0) {
+        lost.push_back(hexagon[v]);
       } else {
-        candidate_points.push_back(point_of_marker[m]);
+        found[v] = in_plane(point_of_marker[hexagon[v]]);
       }
     }
-    if (!lost.empty()) {
-      for (const int p : candidates_near(lost)) candidate_points.push_back(p);
-    }
-    if (!lost.empty() && candidate_points.size() >= 6) {
-      std::vector<Eigen::Vector3d> candidates_in_face;
-      for (const int p : candidate_points) {
-        candidates_in_face.push_back(face_from_rig * points_in_rig[p]);
-      }
-      std::array<Eigen::Vector3d, 6> predicted_in_face;
-      for (int v = 0; v < 6; ++v) predicted_in_face[v] = expected_in_face(hexagon[v]);
-      const MouthRecovery mouth =
-          RecoverMouth(candidates_in_face, predicted_in_face, options_.recovery);
-      bool consistent = mouth.ok;
-      for (int v = 0; v < 6 && consistent; ++v) {
-        const int m = hexagon[v];
-        consistent =
-            point_of_marker[m] < 0 || point_of_marker[m] == candidate_points[mouth.hexagon[v]];
-      }
-      if (consistent) {
+    const std::vector<int> candidate_points =
+        lost.empty() ? std::vector<int>{} : candidates_near(lost);
+    if (!candidate_points.empty()) {
+      std::vector<Eigen::Vector2d> candidates;
+      for (const int p : candidate_points) candidates.push_back(in_plane(p));
+      MouthSearchOptions search = options_.recovery.mouth;
+      search.orientation = mouth_orientation_;
+      const std::optional<MouthHexagon> mouth = FindMouthHexagon(found, candidates, search);
+      // An ambiguous hexagon (two labellings of the same perimeter) is not a recovery.
+      if (mouth && !mouth->ambiguous) {
         for (int v = 0; v < 6; ++v) {
-          if (point_of_marker[hexagon[v]] < 0)
-            recover(hexagon[v], candidate_points[mouth.hexagon[v]]);
+          if (mouth->candidate_for_vertex[v] >= 0) {
+            recover(hexagon[v], candidate_points[mouth->candidate_for_vertex[v]]);
+          }
         }
         result.mouth_recovered = true;
       }
@@ -528,6 +576,20 @@ void Tracker::Commit(const TrackedFrame& result) {
     }
     good.displacement_in_face[m] = marker.displacement_in_face;
     last_displacement_in_face_[m] = marker.displacement_in_face;
+    for (size_t k = 0; k < neighbours_[m].size(); ++k) {
+      const TrackedMarker& neighbour = result.markers[neighbours_[m][k]];
+      neighbour_displacement_when_seen_[m][k] =
+          neighbour.valid() ? std::optional<Eigen::Vector3d>(neighbour.displacement_in_face)
+                            : std::nullopt;
+    }
+  }
+  // Case 2 or 3 served after Case 1 because the motion broke from what Eq. 2 extrapolates (a
+  // jump, the onset of a fast turn): the frames before the break would carry it into the next
+  // predictions, so Eq. 2 starts again from this frame (constant position, then velocity).
+  if ((result.tracking_case == TrackingCase::kCongruentTriangle ||
+       result.tracking_case == TrackingCase::kStatistic) &&
+      last_case_ == TrackingCase::kKinematic) {
+    history_.clear();
   }
   history_.push_back(std::move(good));
   if (history_.size() > 3) history_.pop_front();

@@ -16,16 +16,22 @@
 //  otherwise the frame is discarded and tracking goes on from the last good state.
 // A case is accepted only when its match count reaches the threshold and Horn's method fits its
 // matched rigid markers. Then missing eye and mouth markers are recovered from unmatched points
-// (knowledge_recovery.h, NOTES.md 4.3), the head pose is re-estimated by Horn's method from all
-// matched rigid markers, and the displacements follow as position in the face frame minus the
-// neutral position. The paper also drops a frame whose lost markers cannot all be recovered;
+// (NOTES.md 4.3, geometry/feature_polygon_search.h), the head pose is re-estimated by Horn's method
+// from all matched rigid markers, and the displacements follow as position in the face frame minus
+// the neutral position. The paper also drops a frame whose lost markers cannot all be recovered;
 // here such markers are reported missing and the rest of the frame is kept, since an occluded
 // marker would otherwise cost every frame it is hidden in.
 //
+// Eq. 2 runs over the consecutive labelled frames since the last break: a frame that Case 2 or 3
+// served right after Case 1 broke the smooth motion the finite differences assume. A marker lost
+// for longer than that history is predicted to move as its neighbours on the face have moved since
+// it was last seen.
+//
 // Identities never swap: every match is a one-to-one gated assignment, and a marker that is not
 // seen keeps its identity and is reported missing (never invented); it is matched again when a
-// point reappears within the gate of its prediction (the last displacement carried by the
-// current pose).
+// point reappears within the gate of its prediction. An eye's lids are decided together: when
+// one is lost, or the prediction put the upper below the lower, the quadrangle search chooses
+// both among the points near the eye.
 
 #include <Eigen/Core>
 #include <array>
@@ -40,15 +46,30 @@
 
 #include "facecap/face/eye_status.h"
 #include "facecap/geometry/congruent_triangles.h"
+#include "facecap/geometry/convex_polygon.h"
+#include "facecap/geometry/feature_polygon_search.h"
 #include "facecap/geometry/rigid3.h"
 #include "facecap/geometry/statistic_alignment.h"
 #include "facecap/track/initial_labelling.h"
-#include "facecap/track/knowledge_recovery.h"
 #include "facecap/track/marker_template.h"
 #include "facecap/track/motion_model.h"
 #include "facecap/track/point_registration.h"
 
 namespace facecap {
+
+// The knowledge-based recovery (NOTES.md 4.3) on the tracker's side: which points are
+// candidates for the eye quadrangle and the mouth hexagon (geometry/feature_polygon_search.h).
+struct RecoveryOptions {
+  // A point is a candidate for a lost marker when its face-frame position lies within this
+  // distance of the marker's predicted position (mm): wide enough for a blink or a mouth that
+  // moves faster than Eq. 2 predicts, narrow enough to keep the neighbouring markers out.
+  double candidate_radius_mm = 9.0;
+  // At most this many candidates, nearest first, per eye or mouth.
+  int max_candidates = 8;
+  MouthSearchOptions mouth;  // Its orientation is set from the template's neutral hexagon.
+
+  void Check() const;  // Throws facecap::Error (kBadInput) naming the bad field.
+};
 
 // Which procedure served a frame (head_pose.csv's `case`): 0 the initial stage, 1-3 the paper's
 // cases (NOTES.md 4.4).
@@ -198,6 +219,11 @@ class Tracker {
   std::vector<int> rigid_;
   std::optional<EyeMarkers> eyes_[2];
   std::optional<std::array<int, 6>> mouth_;
+  PolygonOrientation mouth_orientation_ = PolygonOrientation::kAny;
+  // Per marker, its nearest markers on the neutral face, and their displacements in the frame
+  // it was last seen: a lost marker is predicted to move as its neighbours have moved since.
+  std::vector<std::vector<int>> neighbours_;
+  std::vector<std::vector<std::optional<Eigen::Vector3d>>> neighbour_displacement_when_seen_;
 
   int initial_frame_ = -1;
   int last_frame_ = -1;
