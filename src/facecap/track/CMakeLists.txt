@@ -1,6 +1,6 @@
 facecap_library(track
   SOURCES motion_model.cc marker_template.cc assignment.cc point_registration.cc
-          initial_labelling.cc tracker.cc gap_filling.cc tracking_output.cc
+          initial_labelling.cc tracker.cc gap_filling.cc tracking_output.cc face_template.cc
   DEPS facecap_geometry facecap_face facecap_io)
 # Scripted synthetic takes with ground truth for the tests and the benchmark.
 facecap_library(track_testing SOURCES synthetic_take.cc DEPS facecap_track)

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "facecap/face/face_model.h"
+#include "facecap/track/face_template.h"
 #include "facecap/track/synthetic_take.h"
 #include "facecap/util/error.h"
 
@@ -59,6 +61,29 @@ TEST(MarkerTemplateTest, CheckRejectsBrokenLayoutsNamingTheMarker) {
   MarkerTemplate not_finite = MakeTestTemplate();
   not_finite.markers[10].neutral_in_face.x() = std::nan("");
   expect_rejected(not_finite, "not finite");
+}
+
+TEST(MarkerTemplateTest, DefaultFaceModelGivesACompleteTemplate) {
+  const FaceModel face = DefaultFaceModel();
+  const MarkerTemplate layout = MarkerTemplateFromFaceModel(face);
+  ASSERT_EQ(layout.size(), static_cast<int>(face.layout.markers.size()));
+  EXPECT_GE(layout.RigidIndices().size(), 6u);
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    const std::optional<EyeMarkers> eye = layout.Eye(side);
+    ASSERT_TRUE(eye);
+    // The upper lid above the lower, the eye on its own side of the face.
+    EXPECT_GT(layout.markers[eye->upper_lid].neutral_in_face.y(),
+              layout.markers[eye->lower_lid].neutral_in_face.y());
+    EXPECT_EQ(layout.markers[eye->outer_canthus].neutral_in_face.x() > 0, side == Side::kLeft);
+  }
+  const std::optional<std::array<int, 6>> mouth = layout.MouthHexagon();
+  ASSERT_TRUE(mouth);
+  // C and F are the corners: the widest points of the hexagon.
+  const auto x = [&](int v) { return std::abs(layout.markers[(*mouth)[v]].neutral_in_face.x()); };
+  for (const int lip : {0, 1, 3, 4}) {
+    EXPECT_LT(x(lip), x(2));
+    EXPECT_LT(x(lip), x(5));
+  }
 }
 
 }  // namespace
