@@ -1,1 +1,126 @@
+// The knowledge-based recovery inside the tracker (NOTES.md 4.3): markers that the prediction
+// misses are found among the unmatched points near the eye or the mouth by the quadrangle and
+// hexagon searches, with the points shuffled and extra candidates among them.
+
 #include <gtest/gtest.h>
+
+#include <random>
+
+#include "facecap/track/synthetic_take.h"
+#include "facecap/track/tracker.h"
+
+namespace facecap {
+namespace {
+
+struct Scenario {
+  TakeScript script;
+  // Extra points (face frame) added to frame `extra_frame`.
+  std::vector<Eigen::Vector3d> extra_in_face;
+  int extra_frame = 10;
+};
+
+// Runs frames 0..last and returns the last frame's result and truth.
+std::pair<TrackedFrame, ScriptedFrame> RunScenario(Tracker& tracker, const Scenario& scenario,
+                                                   int last) {
+  std::pair<TrackedFrame, ScriptedFrame> out;
+  std::mt19937 random(17);
+  for (int f = 0; f <= last; ++f) {
+    ScriptedFrame truth = MakeScriptedFrame(tracker.layout(), scenario.script, f);
+    if (f == scenario.extra_frame) {
+      for (const Eigen::Vector3d& in_face : scenario.extra_in_face) {
+        const size_t at =
+            std::uniform_int_distribution<size_t>(0, truth.points_in_rig.size())(random);
+        truth.points_in_rig.insert(truth.points_in_rig.begin() + at, truth.rig_from_face * in_face);
+        truth.marker_of_point.insert(truth.marker_of_point.begin() + at, -1);
+      }
+    }
+    out.first = tracker.Track(f, f / 30.0, truth.points_in_rig);
+    out.second = std::move(truth);
+  }
+  return out;
+}
+
+void ExpectEveryLabelRight(const TrackedFrame& frame, const ScriptedFrame& truth) {
+  for (size_t m = 0; m < frame.markers.size(); ++m) {
+    ASSERT_TRUE(frame.markers[m].valid()) << "marker " << m;
+    EXPECT_EQ(truth.marker_of_point[frame.markers[m].point], static_cast<int>(m)) << "marker " << m;
+  }
+}
+
+Rigid3 SlowTurn(int f) { return HeadPose(0.5 * f, 0.2 * f, 0, {0.5 * f, 0, 0}); }
+
+TEST(TrackerRecoveryTest, LidsThatJumpPastThePredictionAreRecoveredByTheQuadrangle) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  const int upper = layout.IndexOf("eye_left_upper");
+  const int lower = layout.IndexOf("eye_left_lower");
+  Scenario scenario;
+  scenario.script.rig_from_face = SlowTurn;
+  scenario.script.noise_mm = 0.05;
+  // In frame 10 both lids move 4.8 and 4.4 mm toward each other: beyond the 4 mm match radius.
+  scenario.script.extra_displacement = [=](int m, int f) {
+    if (f != 10) return Eigen::Vector3d::Zero().eval();
+    if (m == upper) return Eigen::Vector3d(0, -4.8, 0);
+    if (m == lower) return Eigen::Vector3d(0, 4.4, 0);
+    return Eigen::Vector3d::Zero().eval();
+  };
+  // Two extra candidates near the eye, farther from the canthi than the lids.
+  const Eigen::Vector3d upper_neutral = layout.markers[upper].neutral_in_face;
+  scenario.extra_in_face = {upper_neutral + Eigen::Vector3d(7, 1, 0),
+                            layout.markers[lower].neutral_in_face + Eigen::Vector3d(-6, -2, 0)};
+  Tracker tracker(layout);
+  const auto [frame, truth] = RunScenario(tracker, scenario, 10);
+  EXPECT_EQ(frame.tracking_case, TrackingCase::kKinematic);
+  ExpectEveryLabelRight(frame, truth);
+  EXPECT_EQ(frame.markers[upper].state, TrackedMarkerState::kRecovered);
+  EXPECT_EQ(frame.markers[lower].state, TrackedMarkerState::kRecovered);
+  EXPECT_TRUE(frame.eye_recovered[0]);
+  EXPECT_FALSE(frame.eye_recovered[1]);
+  EXPECT_EQ(tracker.summary().recoveries.at("eye"), 1);
+  // Lids 10 - 9.2 = 0.8 mm apart: closed by the paper's rule.
+  ASSERT_TRUE(frame.eyes[0]);
+  EXPECT_EQ(frame.eyes[0]->state, EyeState::kClosed);
+  EXPECT_NEAR(frame.eyes[0]->ratio, 0.08, 0.02);
+  ASSERT_TRUE(frame.eyes[1]);
+  EXPECT_EQ(frame.eyes[1]->state, EyeState::kOpen);
+}
+
+TEST(TrackerRecoveryTest, ALipThatJumpsPastThePredictionIsRecoveredByTheHexagon) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  const std::array<int, 6> hexagon = *layout.MouthHexagon();
+  Scenario scenario;
+  scenario.script.rig_from_face = SlowTurn;
+  scenario.script.noise_mm = 0.05;
+  // In frame 10 the lower lip (D, E) drops 7 mm: beyond the match radius.
+  scenario.script.extra_displacement = [=](int m, int f) {
+    if (f == 10 && (m == hexagon[3] || m == hexagon[4])) return Eigen::Vector3d(0, -7, 0);
+    return Eigen::Vector3d::Zero().eval();
+  };
+  // A bright tooth between the lips, and a point beside the lower lip.
+  scenario.extra_in_face = {Eigen::Vector3d(0, -62, 45), Eigen::Vector3d(2, -80, 36)};
+  Tracker tracker(layout);
+  const auto [frame, truth] = RunScenario(tracker, scenario, 10);
+  ExpectEveryLabelRight(frame, truth);
+  EXPECT_EQ(frame.markers[hexagon[3]].state, TrackedMarkerState::kRecovered);
+  EXPECT_EQ(frame.markers[hexagon[4]].state, TrackedMarkerState::kRecovered);
+  EXPECT_EQ(frame.markers[hexagon[0]].state, TrackedMarkerState::kMeasured);
+  EXPECT_TRUE(frame.mouth_recovered);
+  EXPECT_EQ(tracker.summary().recoveries.at("mouth"), 1);
+}
+
+TEST(TrackerRecoveryTest, AMissingLidWithoutACandidateIsReportedMissingNotInvented) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  const int upper = layout.IndexOf("eye_right_upper");
+  Scenario scenario;
+  scenario.script.rig_from_face = SlowTurn;
+  scenario.script.hidden = [=](int m, int f) { return f == 10 && m == upper; };
+  // A spurious point between the lid and the brow, beyond the candidate radius.
+  scenario.extra_in_face = {layout.markers[upper].neutral_in_face + Eigen::Vector3d(0, 12, 0)};
+  Tracker tracker(layout);
+  const auto [frame, truth] = RunScenario(tracker, scenario, 10);
+  EXPECT_EQ(frame.markers[upper].state, TrackedMarkerState::kMissing);
+  EXPECT_FALSE(frame.eyes[1]);
+  EXPECT_FALSE(frame.eye_recovered[1]);
+}
+
+}  // namespace
+}  // namespace facecap
