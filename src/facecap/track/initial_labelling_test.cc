@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "facecap/face/face_model.h"
 #include "facecap/geometry/rotation.h"
+#include "facecap/track/face_template.h"
 #include "facecap/track/synthetic_take.h"
 
 namespace facecap {
@@ -41,6 +43,20 @@ TEST(InitialLabellingTest, LabelsANeutralFaceTurnedThirtyDegreesWithMissingAndSp
                   180 / M_PI,
               0.2);
     EXPECT_LT((labelling.rig_from_face.translation - pose.translation).norm(), 0.3);
+  }
+}
+
+TEST(InitialLabellingTest, LabelsTheDefaultFaceModelsLayoutTurnedThirtyDegrees) {
+  const MarkerTemplate layout = MarkerTemplateFromFaceModel(DefaultFaceModel());
+  for (const Rigid3& pose : {HeadPose(30, 0, 0), HeadPose(-30, -10, 0, {0, 20, 40})}) {
+    TakeScript script;
+    script.rig_from_face = [&](int) { return pose; };
+    script.noise_mm = 0.1;
+    script.spurious_points = 2;
+    const ScriptedFrame frame = MakeScriptedFrame(layout, script, 0);
+    const InitialLabelling labelling = LabelInitialFrame(layout, frame.points_in_rig);
+    ASSERT_TRUE(labelling.ok()) << labelling.message;
+    ExpectLabelsRight(labelling, frame, layout.size());
   }
 }
 

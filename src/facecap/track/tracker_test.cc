@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "facecap/face/face_model.h"
 #include "facecap/geometry/rotation.h"
+#include "facecap/track/face_template.h"
 #include "facecap/track/synthetic_take.h"
 
 namespace facecap {
@@ -288,6 +290,27 @@ TEST(TrackerTest, IdentitiesNeverSwapOverAScriptedTakeAndGapsAreReportedMissing)
       take.labelled_samples, take.wrong_labels, take.RotationRmsDeg(), take.TranslationRmsMm(),
       summary.cases.at(1), summary.cases.at(2), summary.cases.at(3), summary.recoveries.at("eye"),
       summary.recoveries.at("mouth"), static_cast<long long>(summary.missing_samples));
+}
+
+TEST(TrackerTest, TracksTheDefaultFaceModelsLayoutThroughTheScriptedTake) {
+  const MarkerTemplate layout = MarkerTemplateFromFaceModel(DefaultFaceModel());
+  Tracker tracker(layout, Options());
+  TakeScript script = StressScript(layout);
+  const std::vector<int> rigid = layout.RigidIndices();
+  script.hidden = [&](int m, int f) {
+    return (m == rigid[0] && f >= 40 && f < 55) || (m == 3 && f >= 100 && f < 108);
+  };
+  const TakeResult take = RunTake(tracker, script, 300);
+  ExpectAllLabelsRight(take);
+  EXPECT_EQ(tracker.summary().discarded_frames, 0);
+  EXPECT_LT(take.RotationRmsDeg(), 0.12);
+  EXPECT_LT(take.TranslationRmsMm(), 0.15);
+  std::printf(
+      "default face layout (%d markers), 300 frames: %d labelled samples, %d wrong, rotation RMS "
+      "%.4f deg, translation RMS %.4f mm, cases 1/2/3 = %d/%d/%d\n",
+      layout.size(), take.labelled_samples, take.wrong_labels, take.RotationRmsDeg(),
+      take.TranslationRmsMm(), tracker.summary().cases.at(1), tracker.summary().cases.at(2),
+      tracker.summary().cases.at(3));
 }
 
 }  // namespace
