@@ -15,12 +15,13 @@
 //          point_registration.h), then match again;
 //  otherwise the frame is discarded and tracking goes on from the last good state.
 // A case is accepted only when its match count reaches the threshold and Horn's method fits its
-// matched rigid markers. Then missing eye and mouth markers are recovered from unmatched points
-// (NOTES.md 4.3, geometry/feature_polygon_search.h), the head pose is re-estimated by Horn's method
-// from all matched rigid markers, and the displacements follow as position in the face frame minus
-// the neutral position. The paper also drops a frame whose lost markers cannot all be recovered;
-// here such markers are reported missing and the rest of the frame is kept, since an occluded
-// marker would otherwise cost every frame it is hidden in.
+// matched rigid markers; markers it left unmatched are matched again under the pose Horn's
+// method gives those rigid markers. Then missing eye and mouth markers are recovered from unmatched
+// points (NOTES.md 4.3, geometry/feature_polygon_search.h), the head pose is re-estimated by Horn's
+// method from all matched rigid markers, and the displacements follow as position in the face frame
+// minus the neutral position. The paper also drops a frame whose lost markers cannot all be
+// recovered; here such markers are reported missing and the rest of the frame is kept, since an
+// occluded marker would otherwise cost every frame it is hidden in.
 //
 // Eq. 2 runs over the consecutive labelled frames since the last break: a frame that Case 2 or 3
 // served right after Case 1 broke the smooth motion the finite differences assume. A marker lost
