@@ -13,5 +13,6 @@ void AddDemoCommand(CLI::App& app);
 void AddDetectCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 void AddFaceCommand(CLI::App& app);
+void AddCalibrateCommand(CLI::App& app);
 
 }  // namespace facecap::app

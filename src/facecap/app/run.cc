@@ -22,6 +22,7 @@ int Run(int argc, const char* const* argv, std::ostream& err) {
   AddDetectCommand(app);
   AddBenchCommand(app);
   AddFaceCommand(app);
+  AddCalibrateCommand(app);
 
   try {
     app.parse(argc, argv);
