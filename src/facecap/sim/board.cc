@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
-#include <sstream>
 
 #include "facecap/util/error.h"
 
@@ -16,14 +15,6 @@ constexpr float kInkAlbedo = 0.05f;
 // error to the corner positions.
 constexpr int kTexelsPerSquare = 100;
 
-std::vector<std::string> Split(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::stringstream stream(text);
-  std::string part;
-  while (std::getline(stream, part, separator)) parts.push_back(part);
-  return parts;
-}
-
 [[noreturn]] void BadSpec(const std::string& text, const std::string& what) {
   throw BadInput("--board '" + text + "'", what,
                  "use checkerboard:COLSxROWS:SQUARE_MM (e.g. checkerboard:9x6:25) or "
@@ -31,80 +22,18 @@ std::vector<std::string> Split(const std::string& text, char separator) {
                  "charuco:7x5:30:22:DICT_4X4_50)");
 }
 
-double ParsePositive(const std::string& text, const std::string& part, const char* name) {
-  char* end = nullptr;
-  const double value = std::strtod(part.c_str(), &end);
-  if (part.empty() || end != part.c_str() + part.size() || !(value > 0) || !std::isfinite(value)) {
-    BadSpec(text, std::string(name) + " '" + part + "' must be a number > 0");
-  }
-  return value;
-}
-
 }  // namespace
-
-int ArucoDictionaryId(const std::string& name) {
-  static const char* const kNames[] = {
-      "4X4_50",  "4X4_100",  "4X4_250", "4X4_1000", "5X5_50",        "5X5_100",
-      "5X5_250", "5X5_1000", "6X6_50",  "6X6_100",  "6X6_250",       "6X6_1000",
-      "7X7_50",  "7X7_100",  "7X7_250", "7X7_1000", "ARUCO_ORIGINAL"};
-  std::string key = name.rfind("DICT_", 0) == 0 ? name.substr(5) : name;
-  for (char& c : key) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  for (int id = 0; id < static_cast<int>(std::size(kNames)); ++id) {
-    if (key == kNames[id]) return id;  // The order of cv::aruco::PREDEFINED_DICTIONARY_NAME.
-  }
-  throw BadInput("--board", "unknown ArUco dictionary '" + name + "'",
-                 "use one of DICT_4X4_50 ... DICT_7X7_1000 or DICT_ARUCO_ORIGINAL");
-}
-
-BoardSpec BoardSpec::Parse(const std::string& text) {
-  const std::vector<std::string> parts = Split(text, ':');
-  BoardSpec spec;
-  spec.text = text;
-  if (parts.empty()) BadSpec(text, "is empty");
-  if (parts[0] == "checkerboard") {
-    spec.type = Type::kCheckerboard;
-    if (parts.size() != 3) BadSpec(text, "a checkerboard has three parts");
-  } else if (parts[0] == "charuco") {
-    spec.type = Type::kCharuco;
-    if (parts.size() != 5) BadSpec(text, "a ChArUco board has five parts");
-  } else {
-    BadSpec(text, "unknown board type '" + parts[0] + "'");
-  }
-  int columns = 0, rows = 0;
-  char x = 0, tail = 0;
-  if (std::sscanf(parts[1].c_str(), "%d%c%d%c", &columns, &x, &rows, &tail) != 3 ||
-      (x != 'x' && x != 'X')) {
-    BadSpec(text, "size '" + parts[1] + "' must read COLSxROWS, e.g. 9x6");
-  }
-  const int minimum = spec.type == Type::kCheckerboard ? 2 : 3;
-  if (columns < minimum || rows < minimum || columns > 100 || rows > 100) {
-    BadSpec(text, "size '" + parts[1] + "' must be between " + std::to_string(minimum) +
-                      " and 100 each way");
-  }
-  spec.columns = columns;
-  spec.rows = rows;
-  spec.square_mm = ParsePositive(text, parts[2], "square size");
-  if (spec.type == Type::kCharuco) {
-    spec.marker_mm = ParsePositive(text, parts[3], "marker size");
-    if (spec.marker_mm >= spec.square_mm) {
-      BadSpec(text, "the marker must be smaller than the square");
-    }
-    ArucoDictionaryId(parts[4]);
-    spec.dictionary = parts[4].rfind("DICT_", 0) == 0 ? parts[4] : "DICT_" + parts[4];
-  }
-  return spec;
-}
 
 Board::Board(const BoardSpec& spec) : spec_(spec) {
   const double s = spec.square_mm;
   texels_per_mm_ = kTexelsPerSquare / s;
-  if (spec.type == BoardSpec::Type::kCheckerboard) {
+  if (spec.type == BoardType::kCheckerboard) {
     // Squares span [-s, columns * s] x [-s, rows * s]; one more square of white margin.
     for (int j = 0; j < spec.rows; ++j) {
-      for (int i = 0; i < spec.columns; ++i) corners_in_board_.emplace_back(i * s, j * s, 0);
+      for (int i = 0; i < spec.cols; ++i) corners_in_board_.emplace_back(i * s, j * s, 0);
     }
-    sheet_ = {-2 * s, -2 * s, (spec.columns + 1) * s, (spec.rows + 1) * s};
-    const int squares_x = spec.columns + 1, squares_y = spec.rows + 1;
+    sheet_ = {-2 * s, -2 * s, (spec.cols + 1) * s, (spec.rows + 1) * s};
+    const int squares_x = spec.cols + 1, squares_y = spec.rows + 1;
     texture_ = cv::Mat((squares_y + 2) * kTexelsPerSquare, (squares_x + 2) * kTexelsPerSquare,
                        CV_8UC1, cv::Scalar(kPaperAlbedo * 255));
     for (int y = 0; y < squares_y; ++y) {
@@ -120,18 +49,19 @@ Board::Board(const BoardSpec& spec) : spec_(spec) {
 
   const cv::Ptr<cv::aruco::Dictionary> dictionary = cv::aruco::getPredefinedDictionary(
       static_cast<cv::aruco::PREDEFINED_DICTIONARY_NAME>(ArucoDictionaryId(spec.dictionary)));
-  const int marker_count = (spec.columns * spec.rows) / 2;
+  const int marker_count = (spec.cols * spec.rows) / 2;
   if (marker_count > dictionary->bytesList.rows) {
-    BadSpec(spec.text, "the board needs " + std::to_string(marker_count) + " markers, " +
-                           spec.dictionary + " has " + std::to_string(dictionary->bytesList.rows));
+    BadSpec(spec.ToString(), "the board needs " + std::to_string(marker_count) + " markers, " +
+                                 spec.dictionary + " has " +
+                                 std::to_string(dictionary->bytesList.rows));
   }
-  charuco_ = cv::aruco::CharucoBoard::create(spec.columns, spec.rows, static_cast<float>(s),
+  charuco_ = cv::aruco::CharucoBoard::create(spec.cols, spec.rows, static_cast<float>(s),
                                              static_cast<float>(spec.marker_mm), dictionary);
   for (const cv::Point3f& corner : charuco_->chessboardCorners) {
     corners_in_board_.emplace_back(corner.x, corner.y, corner.z);
   }
-  sheet_ = {-s, -s, (spec.columns + 1) * s, (spec.rows + 1) * s};
-  const int width = (spec.columns + 2) * kTexelsPerSquare;
+  sheet_ = {-s, -s, (spec.cols + 1) * s, (spec.rows + 1) * s};
+  const int width = (spec.cols + 2) * kTexelsPerSquare;
   const int height = (spec.rows + 2) * kTexelsPerSquare;
   texture_ = cv::Mat(height, width, CV_8UC1, cv::Scalar(kPaperAlbedo * 255));
   auto to_texel = [&](const cv::Point3f& p) {
@@ -141,7 +71,7 @@ Board::Board(const BoardSpec& spec) : spec_(spec) {
   // The squares holding a marker are white, the others black (ChArUco's layout), and each
   // marker is drawn where cv::aruco's objPoints put its corners, so the texture agrees with
   // OpenCV's board model whichever way its axes run.
-  std::vector<bool> white(spec.columns * spec.rows, false);
+  std::vector<bool> white(spec.cols * spec.rows, false);
   const int bits = dictionary->markerSize + 2;
   const int marker_texels = bits * 20;
   for (size_t m = 0; m < charuco_->ids.size(); ++m) {
@@ -149,12 +79,11 @@ Board::Board(const BoardSpec& spec) : spec_(spec) {
     const cv::Point3f centre = 0.25f * (corners[0] + corners[1] + corners[2] + corners[3]);
     const int sx = static_cast<int>(std::floor(centre.x / s));
     const int sy = static_cast<int>(std::floor(centre.y / s));
-    if (sx >= 0 && sx < spec.columns && sy >= 0 && sy < spec.rows)
-      white[sy * spec.columns + sx] = true;
+    if (sx >= 0 && sx < spec.cols && sy >= 0 && sy < spec.rows) white[sy * spec.cols + sx] = true;
   }
   for (int y = 0; y < spec.rows; ++y) {
-    for (int x = 0; x < spec.columns; ++x) {
-      if (white[y * spec.columns + x]) continue;
+    for (int x = 0; x < spec.cols; ++x) {
+      if (white[y * spec.cols + x]) continue;
       texture_(cv::Rect((x + 1) * kTexelsPerSquare, (y + 1) * kTexelsPerSquare, kTexelsPerSquare,
                         kTexelsPerSquare))
           .setTo(kInkAlbedo * 255);

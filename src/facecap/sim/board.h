@@ -18,21 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "facecap/calib/board.h"
+
 namespace facecap {
-
-struct BoardSpec {
-  enum class Type { kCheckerboard, kCharuco };
-  Type type = Type::kCheckerboard;
-  int columns = 9;  // Checkerboard: inner corners; ChArUco: squares.
-  int rows = 6;
-  double square_mm = 25;
-  double marker_mm = 0;    // ChArUco only.
-  std::string dictionary;  // ChArUco only: "DICT_4X4_50".
-  std::string text;        // The spec as given.
-
-  // Throws facecap::Error (kBadInput) naming --board and the part that is wrong.
-  static BoardSpec Parse(const std::string& text);
-};
 
 class Board {
  public:

@@ -17,7 +17,7 @@ namespace facecap {
 namespace fs = std::filesystem;
 
 void CalibrationTakeOptions::Check() const {
-  BoardSpec::Parse(board);
+  ParseBoardSpec(board);
   if (views < 1 || views > 1000) throw BadInput("--views", "must be in [1, 1000]");
   if (!(max_tilt_deg >= 0 && max_tilt_deg < 70))
     throw BadInput("max_tilt_deg", "must be in [0, 70)");
@@ -103,7 +103,7 @@ std::vector<Rigid3> MakeBoardPoses(const Rig& rig, const Board& board,
       }
     }
     if (!found) {
-      throw BadInput("--board '" + board.spec().text + "'",
+      throw BadInput("--board '" + board.spec().ToString() + "'",
                      "no pose found in which every camera of the rig sees the whole board",
                      "use a smaller board (fewer or smaller squares) or a rig whose cameras "
                      "overlap more");
@@ -116,7 +116,7 @@ void WriteCalibrationTake(const Rig& rig, const CalibrationTakeOptions& options,
                           const fs::path& out) {
   options.Check();
   ValidateRig(rig, "simulated rig");
-  const Board board(BoardSpec::Parse(options.board));
+  const Board board(ParseBoardSpec(options.board));
   SimRandom random(options.seed);
   SimRandom pose_random = random.Fork(0);
   const std::vector<Rigid3> poses = MakeBoardPoses(rig, board, options, pose_random);
@@ -172,7 +172,7 @@ void WriteCalibrationTake(const Rig& rig, const CalibrationTakeOptions& options,
   WriteFileAtomically(out / "board.yaml", [&](std::ostream& stream) {
     stream << "%YAML:1.0\n---\n"
            << "# The board of this calibration take (facecap simulate --preset calibration).\n"
-           << "board: \"" << board.spec().text << "\"\n"
+           << "board: \"" << board.spec().ToString() << "\"\n"
            << "views: " << poses.size() << "\n";
   });
 }

@@ -97,7 +97,7 @@ TEST(CalibrationTakeTest, OpenCvFindsTheCharucoCorners) {
   WriteCalibrationTake(rig, options, out);
 
   const CsvTable corners = ReadCsv(out / "truth" / "board_corners.csv");
-  const Board board(BoardSpec::Parse(options.board));
+  const Board board(ParseBoardSpec(options.board));
   TakeReader take(out);
   for (int view = 0; view < 3; ++view) {
     const std::vector<cv::Mat> images = take.ReadFrameSet(view);
@@ -132,7 +132,7 @@ TEST(CalibrationTakeTest, BadBoardSpecsAreRejected) {
                            "chess:9x6:25", "charuco:7x5:30:40:DICT_4X4_50",
                            "charuco:7x5:30:20:DICT_9X9_50", "charuco:20x20:30:20:DICT_4X4_50"}) {
     try {
-      Board board(BoardSpec::Parse(spec));
+      Board board(ParseBoardSpec(spec));
       FAIL() << spec << " must be rejected";
     } catch (const Error& error) {
       EXPECT_EQ(error.kind(), ErrorKind::kBadInput);
