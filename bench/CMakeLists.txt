@@ -10,10 +10,7 @@ endfunction()
 
 facecap_benchmark(undistort_bench DEPS facecap_camera)
 facecap_benchmark(recon_bench DEPS facecap_recon_testing ${OpenCV_LIBS})
-<<<<<<< HEAD
 facecap_benchmark(detect_bench DEPS facecap_detect_baseline facecap_io)
-=======
->>>>>>> track
 facecap_benchmark(solver_bench DEPS facecap_face facecap_geometry Ceres::ceres)
 
 get_property(benchmarks GLOBAL PROPERTY FACECAP_BENCHMARKS)
