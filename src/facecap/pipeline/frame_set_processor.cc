@@ -1,0 +1,166 @@
+#include "facecap/pipeline/frame_set_processor.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "facecap/pipeline/face_template.h"
+#include "facecap/util/error.h"
+
+namespace facecap {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+void PipelineOptions::Check() const {
+  detector.Check();
+  reconstruction.Check();
+  tracker.Check();
+  solver.Check();
+  if (!(window_margin_px >= 0) || !std::isfinite(window_margin_px)) {
+    throw BadInput("pipeline options: window_margin_px", "must be finite and >= 0");
+  }
+  if (threads < 1) throw BadInput("pipeline options: threads", "must be at least 1");
+}
+
+FrameSetProcessor::FrameSetProcessor(const Rig& rig, const FaceModel& model,
+                                     const PipelineOptions& options)
+    : rig_(rig),
+      options_((options.Check(), options)),
+      reconstructor_(rig, options.reconstruction),
+      tracker_(MakeMarkerTemplate(model, "face model layout"), options.tracker),
+      solver_(model, options.solver),
+      parallel_(std::min<int>(options.threads, static_cast<int>(rig.cameras.size()))) {
+  for (size_t c = 0; c < rig.cameras.size(); ++c) detectors_.emplace_back(options.detector);
+  pixels_.resize(rig.cameras.size());
+  windows_.resize(rig.cameras.size());
+}
+
+FrameSetProcessor::~FrameSetProcessor() = default;
+
+void FrameSetProcessor::DetectAll(std::span<const cv::Mat> images,
+                                  const TrackerPrediction* prediction) {
+  const auto start = Clock::now();
+  const int cameras = static_cast<int>(rig_.cameras.size());
+  if (prediction != nullptr) {
+    for (int c = 0; c < cameras; ++c) {
+      const Camera& camera = rig_.cameras[c];
+      windows_[c].clear();
+      for (const Eigen::Vector3d& position : prediction->positions_in_rig) {
+        const double depth = (camera.cam_from_rig * position).z();
+        if (depth <= 0) continue;
+        const std::optional<Eigen::Vector2d> pixel = camera.Project(position);
+        if (!pixel) continue;
+        const double radius_px =
+            std::max(camera.fx, camera.fy) * prediction->search_radius_mm / depth +
+            options_.window_margin_px;
+        windows_[c].push_back({pixel->x(), pixel->y(), radius_px});
+      }
+    }
+  }
+  parallel_.Run(cameras, [&](int c) {
+    MarkerDetectionResult result;
+    if (prediction == nullptr) {
+      result = detectors_[c].Detect(images[c]);
+    } else if (windows_[c].empty()) {
+      result = {};
+    } else {
+      result = detectors_[c].DetectInWindows(images[c], windows_[c]);
+    }
+    pixels_[c].clear();
+    for (const MarkerDetection& detection : result.detections) {
+      pixels_[c].emplace_back(detection.x_px, detection.y_px);
+    }
+  });
+  times_.detect_s += SecondsSince(start);
+}
+
+void FrameSetProcessor::Reconstruct(FrameSetResult* result) {
+  const auto start = Clock::now();
+  reconstructor_.Reconstruct(pixels_, &reconstruction_);
+  points_in_rig_.clear();
+  double sum_squares = 0;
+  for (const ReconstructedPoint& point : reconstruction_.points) {
+    points_in_rig_.push_back(point.position_in_rig);
+    sum_squares += point.reprojection_rms_px * point.reprojection_rms_px;
+  }
+  result->points = static_cast<int>(points_in_rig_.size());
+  result->reprojection_rms_px =
+      points_in_rig_.empty() ? 0.0 : std::sqrt(sum_squares / points_in_rig_.size());
+  result->detections_per_camera.clear();
+  for (const auto& pixels : pixels_) {
+    result->detections_per_camera.push_back(static_cast<int>(pixels.size()));
+  }
+  if (options_.keep_details) {
+    result->detections = pixels_;
+    result->point_details = reconstruction_.points;
+  }
+  times_.reconstruct_s += SecondsSince(start);
+}
+
+FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
+                                          std::span<const cv::Mat> images) {
+  if (images.size() != rig_.cameras.size()) {
+    throw BadInput("frame " + std::to_string(frame),
+                   "expected " + std::to_string(rig_.cameras.size()) + " images, got " +
+                       std::to_string(images.size()));
+  }
+  FrameSetResult result;
+  result.frame = frame;
+  result.time_s = time_s;
+
+  const TrackerPrediction prediction = tracker_.PredictNext();
+  result.full_frame = prediction.wants_full_frame;
+  DetectAll(images, prediction.wants_full_frame ? nullptr : &prediction);
+  Reconstruct(&result);
+  auto start = Clock::now();
+  result.tracked = tracker_.Evaluate(frame, time_s, points_in_rig_);
+  times_.track_s += SecondsSince(start);
+  // Window mode serves only when the kinematic prediction held (Case 1); otherwise the whole
+  // images are examined, since the markers may lie outside the windows.
+  if (!prediction.wants_full_frame &&
+      (result.tracked.discarded || result.tracked.tracking_case != TrackingCase::kKinematic)) {
+    result.full_frame = true;
+    DetectAll(images, nullptr);
+    Reconstruct(&result);
+    start = Clock::now();
+    result.tracked = tracker_.Evaluate(frame, time_s, points_in_rig_);
+    times_.track_s += SecondsSince(start);
+  }
+  start = Clock::now();
+  tracker_.Commit(result.tracked);
+  times_.track_s += SecondsSince(start);
+
+  if (result.tracked.labelled && !result.tracked.discarded) {
+    start = Clock::now();
+    const int markers = static_cast<int>(result.tracked.markers.size());
+    std::vector<Eigen::Vector3d> displacements(markers);
+    const std::unique_ptr<bool[]> seen(new bool[markers]);
+    for (int m = 0; m < markers; ++m) {
+      const TrackedMarker& marker = result.tracked.markers[m];
+      seen[m] = marker.valid();
+      displacements[m] = marker.displacement_in_face;
+    }
+    std::array<std::optional<double>, 2> ratios;
+    for (int eye = 0; eye < 2; ++eye) {
+      if (result.tracked.eyes[eye]) ratios[eye] = result.tracked.eyes[eye]->ratio;
+    }
+    result.expression = solver_.Solve(displacements, std::span<const bool>(seen.get(), markers),
+                                      ratios, previous_solve_);
+    result.solved = result.expression.solve.ok();
+    if (result.solved) {
+      previous_solve_.assign(result.expression.solve.contractions.data(),
+                             result.expression.solve.contractions.data() +
+                                 result.expression.solve.contractions.size());
+    }
+    times_.solve_s += SecondsSince(start);
+  }
+  return result;
+}
+
+}  // namespace facecap

@@ -1,0 +1,102 @@
+#pragma once
+
+// One frame-set through the per-frame stages of DESIGN.md's data flow: marker extraction per
+// camera (the whole image on the first frame and whenever the tracker asks, else windows around
+// the tracker's predictions, NOTES.md 7), reconstruction, tracking (labels, pose, the three cases,
+// recovery) and the expression solve. `facecap track` feeds it decoded videos, `facecap bench`
+// in-memory frames.
+
+#include <Eigen/Core>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <span>
+#include <vector>
+
+#include "facecap/camera/rig.h"
+#include "facecap/detect/marker_detector.h"
+#include "facecap/face/face_model.h"
+#include "facecap/pipeline/expression_solver.h"
+#include "facecap/pipeline/parallel_for.h"
+#include "facecap/recon/reconstruction.h"
+#include "facecap/track/tracker.h"
+
+namespace facecap {
+
+struct PipelineOptions {
+  MarkerDetectorOptions detector;
+  ReconstructionOptions reconstruction;
+  TrackerOptions tracker;
+  MuscleSolverOptions solver;
+  // A search window holds the tracker's match sphere projected into the image plus this margin
+  // (pixels): the marker's own radius in the image and the blur around it.
+  double window_margin_px = 6.0;
+  // Threads for the per-camera marker extraction (1: everything on the calling thread).
+  int threads = 1;
+  // Keep every detection and 3-D point in the result (--debug).
+  bool keep_details = false;
+
+  void Check() const;  // Throws facecap::Error (kBadInput) naming the bad field.
+};
+
+// Seconds spent per stage, summed over the frame-sets processed.
+struct StageTimes {
+  double detect_s = 0;
+  double reconstruct_s = 0;
+  double track_s = 0;
+  double solve_s = 0;
+};
+
+struct FrameSetResult {
+  int frame = 0;
+  double time_s = 0;
+  // True when the whole images were examined (first frame, tracker's request, or a window-mode
+  // frame that Case 1 did not serve).
+  bool full_frame = true;
+  std::vector<int> detections_per_camera;
+  int points = 0;
+  double reprojection_rms_px = 0;  // RMS over the frame's points; 0 without points.
+  TrackedFrame tracked;
+  ExpressionFrame expression;  // Solved when tracked.labelled and not discarded.
+  bool solved = false;
+  // keep_details only: detections (distorted pixels) per camera and the 3-D points.
+  std::vector<std::vector<Eigen::Vector2d>> detections;
+  std::vector<ReconstructedPoint> point_details;
+};
+
+class FrameSetProcessor {
+ public:
+  // `model` must outlive the processor. Throws facecap::Error (kBadInput) for bad options, a
+  // rig the reconstruction cannot use, or a model the tracker or the solver cannot use.
+  FrameSetProcessor(const Rig& rig, const FaceModel& model, const PipelineOptions& options = {});
+  ~FrameSetProcessor();
+
+  // images[c]: camera c's frame (8-bit grey), in rig order.
+  FrameSetResult Process(int frame, double time_s, std::span<const cv::Mat> images);
+
+  const StageTimes& times() const { return times_; }
+  const Tracker& tracker() const { return tracker_; }
+  const ExpressionSolver& solver() const { return solver_; }
+  const MarkerTemplate& layout() const { return tracker_.layout(); }
+
+ private:
+  struct Detections;
+  void DetectAll(std::span<const cv::Mat> images, const TrackerPrediction* prediction);
+  void Reconstruct(FrameSetResult* result);
+
+  Rig rig_;
+  PipelineOptions options_;
+  std::vector<MarkerDetector> detectors_;
+  Reconstructor reconstructor_;
+  Tracker tracker_;
+  ExpressionSolver solver_;
+  ParallelFor parallel_;
+  StageTimes times_;
+  // Per frame, reused.
+  std::vector<std::vector<Eigen::Vector2d>> pixels_;
+  std::vector<std::vector<SearchWindow>> windows_;
+  FrameReconstruction reconstruction_;
+  std::vector<Eigen::Vector3d> points_in_rig_;
+  std::vector<double> previous_solve_;
+};
+
+}  // namespace facecap
