@@ -11,6 +11,7 @@ endfunction()
 facecap_benchmark(undistort_bench DEPS facecap_camera)
 facecap_benchmark(recon_bench DEPS facecap_recon_testing ${OpenCV_LIBS})
 facecap_benchmark(detect_bench DEPS facecap_detect_baseline facecap_io)
+facecap_benchmark(pipeline_bench DEPS facecap_pipeline)
 facecap_benchmark(solver_bench DEPS facecap_face facecap_geometry Ceres::ceres)
 
 get_property(benchmarks GLOBAL PROPERTY FACECAP_BENCHMARKS)

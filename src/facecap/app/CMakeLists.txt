@@ -1,6 +1,7 @@
 facecap_library(app SOURCES run.cc rig_command.cc demo_command.cc detect_command.cc
-                bench_command.cc face_command.cc simulate_command.cc
-                DEPS facecap_sim facecap_camera facecap_face facecap_detect facecap_detect_baseline facecap_io
+                bench_command.cc face_command.cc simulate_command.cc track_command.cc
+                solve_command.cc evaluate_command.cc
+                DEPS facecap_pipeline facecap_sim facecap_camera facecap_face facecap_detect facecap_detect_baseline facecap_io
                      CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(facecap_app PRIVATE FACECAP_VERSION="${PROJECT_VERSION}")
 

@@ -12,7 +12,9 @@
 #include "facecap/detect/detect_bench_scene.h"
 #include "facecap/detect/marker_detector.h"
 #include "facecap/detect/opencv_baseline.h"
+#include "facecap/face/face_model.h"
 #include "facecap/io/take_reader.h"
+#include "facecap/pipeline/pipeline_speed.h"
 #include "facecap/util/error.h"
 
 namespace facecap::app {
@@ -83,11 +85,74 @@ void MeasureScene(const DetectBenchScene& scene, const std::string& suffix, doub
   out["source" + suffix] = scene.source;
 }
 
+// facecap bench [pipeline]: the whole per-frame pipeline on the standard take rendered into
+// memory, single-threaded and with the cameras in parallel (issue 9 item 8).
+void RunPipelineBench(int frames, double seconds) {
+  cv::setNumThreads(1);
+  const FaceModel model = DefaultFaceModel();
+  const InMemoryTake take = RenderStandardTake(model, frames);
+  const auto stages = [](const PipelineSpeed& speed) {
+    const StageTimes& t = speed.seconds_per_frame_set;
+    return nlohmann::ordered_json{{"detect_us", 1e6 * t.detect_s},
+                                  {"reconstruct_us", 1e6 * t.reconstruct_s},
+                                  {"track_us", 1e6 * t.track_s},
+                                  {"solve_us", 1e6 * t.solve_s}};
+  };
+  PipelineOptions single;
+  const PipelineSpeed one = MeasurePipelineSpeed(take, model, single, seconds);
+  PipelineOptions parallel = single;
+  parallel.threads = static_cast<int>(take.rig.cameras.size());
+  const PipelineSpeed many = MeasurePipelineSpeed(take, model, parallel, seconds);
+  PipelineOptions full = single;
+  full.window_mode = false;
+  const PipelineSpeed whole = MeasurePipelineSpeed(take, model, full, seconds);
+  nlohmann::ordered_json out;
+  out["take"] = "standard (simulated in memory)";
+  out["cameras"] = take.rig.cameras.size();
+  out["image_size"] = std::to_string(take.rig.cameras[0].image_width) + "x" +
+                      std::to_string(take.rig.cameras[0].image_height);
+  out["frame_sets"] = frames;
+  out["timing"] = "wall time, frame-sets processed over passes of the take from its first frame";
+  out["frame_sets_per_s"] = one.frame_sets_per_s;
+  out["frame_sets_per_s_parallel"] = many.frame_sets_per_s;
+  out["parallel_threads"] = parallel.threads;
+  out["frame_sets_per_s_full_frame_every_frame"] = whole.frame_sets_per_s;
+  out["window_mode_over_full_frame"] = one.frame_sets_per_s / whole.frame_sets_per_s;
+  out["full_frame_share"] = static_cast<double>(one.full_frame_sets) / one.frame_sets;
+  out["stages_per_frame_set"] = stages(one);
+  out["stages_per_frame_set_parallel"] = stages(many);
+  out["stages_per_frame_set_full_frame"] = stages(whole);
+  std::cout << out.dump(2) << "\n";
+}
+
 }  // namespace
 
 void AddBenchCommand(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "Measure facecap's speed against baselines.");
-  bench->require_subcommand(1);
+  bench->require_subcommand(0, 1);
+  struct PipelineArguments {
+    int frames = 120;
+    double seconds = 2.0;
+  };
+  auto pipeline_args = std::make_shared<PipelineArguments>();
+  CLI::App* pipeline = bench->add_subcommand(
+      "pipeline",
+      "The whole pipeline (detect, reconstruct, track, solve) on the standard take rendered "
+      "into memory: frame-sets/s single-threaded and with the cameras in parallel, and the time "
+      "per stage; one JSON object. The default of facecap bench.");
+  pipeline->add_option("--frames", pipeline_args->frames, "frame-sets rendered")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  pipeline->add_option("--seconds", pipeline_args->seconds, "wall seconds per measurement")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  pipeline->callback(
+      [pipeline_args] { RunPipelineBench(pipeline_args->frames, pipeline_args->seconds); });
+  bench->callback([bench, pipeline_args] {
+    if (bench->get_subcommands().empty()) {
+      RunPipelineBench(pipeline_args->frames, pipeline_args->seconds);
+    }
+  });
 
   CLI::App* detect = bench->add_subcommand(
       "detect",

@@ -12,6 +12,9 @@ void AddRigCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddDetectCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
+void AddTrackCommand(CLI::App& app);
+void AddSolveCommand(CLI::App& app);
+void AddEvaluateCommand(CLI::App& app);
 void AddFaceCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 

@@ -21,6 +21,9 @@ int Run(int argc, const char* const* argv, std::ostream& err) {
   AddDemoCommand(app);
   AddDetectCommand(app);
   AddBenchCommand(app);
+  AddTrackCommand(app);
+  AddSolveCommand(app);
+  AddEvaluateCommand(app);
   AddFaceCommand(app);
   AddSimulateCommand(app);
 

@@ -1,5 +1,11 @@
-facecap_library(
-    pipeline SOURCES face_template.cc expression_solver.cc parallel_for.cc frame_set_processor
-        .cc output_folder.cc result_files.cc evaluation.cc take_tracking.cc marker_solve.cc DEPS
-            facecap_track facecap_recon facecap_detect facecap_render facecap_io facecap_face
-                Threads::Threads nlohmann_json::nlohmann_json)
+facecap_library(pipeline
+  SOURCES face_template.cc expression_solver.cc parallel_for.cc frame_set_processor.cc
+          output_folder.cc result_files.cc evaluation.cc take_tracking.cc marker_solve.cc
+          face_performer.cc standard_take.cc pipeline_speed.cc
+  DEPS facecap_track facecap_sim facecap_recon facecap_detect facecap_render facecap_io
+       facecap_face Threads::Threads nlohmann_json::nlohmann_json)
+facecap_test(pipeline track_command_test)
+facecap_test(pipeline bad_input_test)
+facecap_test(pipeline expression_solver_test)
+facecap_test(pipeline output_folder_test)
+facecap_test(pipeline evaluation_test)

@@ -114,7 +114,8 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
   result.frame = frame;
   result.time_s = time_s;
 
-  const TrackerPrediction prediction = tracker_.PredictNext();
+  TrackerPrediction prediction = tracker_.PredictNext();
+  if (!options_.window_mode) prediction.wants_full_frame = true;
   result.full_frame = prediction.wants_full_frame;
   DetectAll(images, prediction.wants_full_frame ? nullptr : &prediction);
   Reconstruct(&result);

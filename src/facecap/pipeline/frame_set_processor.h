@@ -30,6 +30,9 @@ struct PipelineOptions {
   // A search window holds the tracker's match sphere projected into the image plus this margin
   // (pixels): the marker's own radius in the image and the blur around it.
   double window_margin_px = 6.0;
+  // Examine windows around the tracker's predictions when it has them (NOTES.md 7); false:
+  // the whole images every frame (the baseline of the benchmark).
+  bool window_mode = true;
   // Threads for the per-camera marker extraction (1: everything on the calling thread).
   int threads = 1;
   // Keep every detection and 3-D point in the result (--debug).

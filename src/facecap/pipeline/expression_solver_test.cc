@@ -1,0 +1,74 @@
+#include "facecap/pipeline/expression_solver.h"
+
+#include <gtest/gtest.h>
+
+#include "facecap/face/deformation.h"
+#include "facecap/face/face_model.h"
+
+namespace facecap {
+namespace {
+
+class ExpressionSolverTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { model_ = new FaceModel(DefaultFaceModel()); }
+  static void TearDownTestSuite() { delete model_; }
+  static FaceModel* model_;
+};
+
+FaceModel* ExpressionSolverTest::model_ = nullptr;
+
+// g = M c exactly, with c inside the bounds: the solve gives c back, whichever markers are seen
+// (the lid markers never count).
+TEST_F(ExpressionSolverTest, RecoversContractionsOfTheLinearModel) {
+  const ExpressionSolver solver(*model_);
+  const Eigen::MatrixXd basis = MarkerBasis(*model_);
+  Eigen::VectorXd truth(basis.cols());
+  for (int j = 0; j < truth.size(); ++j) truth[j] = 0.05 + 0.9 * ((j * 37) % 17) / 17.0;
+  truth[1] = -0.2;  // A negative contraction within the muscles' bound.
+  const Eigen::VectorXd g = basis * truth;
+  const int markers = solver.marker_count();
+  std::vector<Eigen::Vector3d> displacements(markers);
+  for (int m = 0; m < markers; ++m) displacements[m] = g.segment<3>(3 * m);
+  std::unique_ptr<bool[]> seen(new bool[markers]);
+  for (int m = 0; m < markers; ++m) seen[m] = true;
+  const ExpressionFrame all = solver.Solve(displacements, {seen.get(), size_t(markers)}, {});
+  ASSERT_TRUE(all.solve.ok()) << all.solve.message;
+  EXPECT_LT((all.solve.contractions - truth).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT(all.solve.residual_rms_mm, 1e-8);
+  // A few markers unseen and their displacements garbage: they must be dropped.
+  for (int m : {3, 17, 30}) {
+    seen[m] = false;
+    displacements[m] = Eigen::Vector3d(50, -50, 50);
+  }
+  const ExpressionFrame some = solver.Solve(displacements, {seen.get(), size_t(markers)}, {});
+  ASSERT_TRUE(some.solve.ok());
+  EXPECT_LT((some.solve.contractions - truth).cwiseAbs().maxCoeff(), 1e-8);
+  // The full vector holds the solve, and NaN for the eyelids when no ratio is known.
+  ASSERT_EQ(some.contractions.size(), ContractionCount(model_->muscles));
+  EXPECT_TRUE(std::isnan(some.contractions[EyelidLeftIndex(model_->muscles)]));
+  EXPECT_DOUBLE_EQ(some.contractions[MouthOpenIndex(model_->muscles)],
+                   some.solve.contractions[MouthOpenIndex(model_->muscles)]);
+}
+
+// The eyelid closure read from the lid ratio inverts the sequential deformation.
+TEST_F(ExpressionSolverTest, EyelidClosureInvertsTheLidRatio) {
+  const ExpressionSolver solver(*model_);
+  const int upper = *model_->layout.Find("eye_left_upper_lid");
+  const int lower = *model_->layout.Find("eye_left_lower_lid");
+  const auto ratio = [&](double closure) {
+    Eigen::VectorXd c = Eigen::VectorXd::Zero(ContractionCount(model_->muscles));
+    c[EyelidLeftIndex(model_->muscles)] = closure;
+    const DeformedFace face = Deform(*model_, c, DeformMode::kSequential);
+    const DeformedFace neutral =
+        Deform(*model_, Eigen::VectorXd::Zero(c.size()), DeformMode::kSequential);
+    return (face.marker_positions[upper] - face.marker_positions[lower]).norm() /
+           (neutral.marker_positions[upper] - neutral.marker_positions[lower]).norm();
+  };
+  EXPECT_EQ(solver.EyelidClosure(0, 1.0), 0.0);
+  for (double closure : {0.13, 0.5, 0.87}) {
+    EXPECT_NEAR(solver.EyelidClosure(0, ratio(closure)), closure, 0.01) << closure;
+  }
+}
+
+}  // namespace
+}  // namespace facecap

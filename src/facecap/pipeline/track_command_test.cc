@@ -1,0 +1,244 @@
+// End to end through the facecap program: a short standard take simulated here, tracked by
+// `facecap track`, and every output checked against the take's truth/ (issue 9 items 3-4, 7),
+// the C3D read back, face.glb through the Khronos validator and the pages through the browser
+// test (issue 10).
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "facecap/face/face_model.h"
+#include "facecap/geometry/rotation.h"
+#include "facecap/io/c3d.h"
+#include "facecap/io/csv.h"
+#include "facecap/pipeline/standard_take.h"
+
+namespace facecap {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kFrames = 30;
+
+std::string Binary() {
+  const char* binary = std::getenv("FACECAP_BINARY");
+  return binary ? binary : "facecap";
+}
+
+int RunCommand(const std::string& command) {
+  const int status = std::system((command + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+class TrackCommandTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::temp_directory_path() /
+                        ("facecap_track_test_" + std::to_string(::getpid())));
+    fs::create_directories(*dir_);
+    WriteStandardTake(DefaultFaceModel(), *dir_ / "take", kFrames, /*show_progress=*/false);
+    exit_code_ = RunCommand(Binary() + " track " + (*dir_ / "take").string() + " --out " +
+                            (*dir_ / "result").string());
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+  }
+  static fs::path Take() { return *dir_ / "take"; }
+  static fs::path Result() { return *dir_ / "result"; }
+
+  static fs::path* dir_;
+  static int exit_code_;
+};
+
+fs::path* TrackCommandTest::dir_ = nullptr;
+int TrackCommandTest::exit_code_ = -1;
+
+using Key = std::pair<int64_t, std::string>;
+
+std::map<Key, Eigen::Vector3d> MarkerPositions(const fs::path& path) {
+  const CsvTable table = ReadCsv(path);
+  std::map<Key, Eigen::Vector3d> positions;
+  for (size_t r = 0; r < table.rows.size(); ++r) {
+    positions[{table.Integer(r, table.Column("frame")), table.Text(r, table.Column("marker"))}] = {
+        table.Number(r, table.Column("x_mm")), table.Number(r, table.Column("y_mm")),
+        table.Number(r, table.Column("z_mm"))};
+  }
+  return positions;
+}
+
+TEST_F(TrackCommandTest, WritesEveryOutput) {
+  ASSERT_EQ(exit_code_, 0);
+  for (const char* name :
+       {"markers.csv", "markers.c3d", "markers.trc", "head_pose.csv", "muscles.csv", "eyes.csv",
+        "frames.csv", "summary.json", "face.glb", "face.mp4", "report.html", "viewer.html"}) {
+    EXPECT_TRUE(fs::is_regular_file(Result() / name)) << name;
+    EXPECT_GT(fs::file_size(Result() / name), 0u) << name;
+  }
+  // Nothing staged is left beside the result.
+  for (const fs::directory_entry& entry : fs::directory_iterator(*dir_)) {
+    EXPECT_EQ(entry.path().filename().string().find(".result.partial"), std::string::npos);
+  }
+  std::ifstream stream(Result() / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(stream);
+  EXPECT_EQ(summary["frames"], kFrames);
+  EXPECT_EQ(summary["discarded_frames"], 0);
+  EXPECT_TRUE(summary["cases"].contains("1"));
+  EXPECT_TRUE(summary["recoveries"].contains("eye"));
+  EXPECT_TRUE(summary.contains("errors"));
+  // Truth's columns, in truth's order, plus the case and the fit residual.
+  const CsvTable muscles = ReadCsv(Result() / "muscles.csv");
+  const CsvTable truth_muscles = ReadCsv(Take() / "truth" / "muscles.csv");
+  ASSERT_GE(muscles.header.size(), truth_muscles.header.size());
+  for (size_t c = 0; c < truth_muscles.header.size(); ++c) {
+    EXPECT_EQ(muscles.header[c], truth_muscles.header[c]);
+  }
+  const CsvTable pose = ReadCsv(Result() / "head_pose.csv");
+  EXPECT_TRUE(pose.HasColumn("case"));
+  const CsvTable frames = ReadCsv(Result() / "frames.csv");
+  EXPECT_EQ(frames.rows.size(), static_cast<size_t>(kFrames));
+  EXPECT_TRUE(frames.HasColumn("detections_cam0") || frames.header.size() >= 9);
+}
+
+TEST_F(TrackCommandTest, MarkersAgreeWithTruth) {
+  ASSERT_EQ(exit_code_, 0);
+  const auto result = MarkerPositions(Result() / "markers.csv");
+  const auto truth = MarkerPositions(Take() / "truth" / "markers.csv");
+  ASSERT_GT(result.size(), static_cast<size_t>(kFrames * 40));
+  double sum_squares = 0, max_error = 0;
+  for (const auto& [key, position] : result) {
+    const auto it = truth.find(key);
+    ASSERT_NE(it, truth.end()) << key.second;
+    const double error = (position - it->second).norm();
+    sum_squares += error * error;
+    max_error = std::max(max_error, error);
+  }
+  const double rms = std::sqrt(sum_squares / result.size());
+  EXPECT_LT(rms, 0.5);
+  EXPECT_LT(max_error, 3.0);
+
+  // The evaluation command's figure is the same RMS.
+  ASSERT_EQ(
+      RunCommand(Binary() + " evaluate " + Result().string() + " " + (Take() / "truth").string()),
+      0);
+  std::ifstream stream(Result() / "evaluation.json");
+  const nlohmann::json evaluation = nlohmann::json::parse(stream);
+  EXPECT_NEAR(evaluation["markers"]["rms_mm"].get<double>(), rms, 1e-9);
+  EXPECT_EQ(evaluation["labels"]["identity_swaps"], 0);
+}
+
+TEST_F(TrackCommandTest, PoseAndMusclesAgreeWithTruth) {
+  ASSERT_EQ(exit_code_, 0);
+  const CsvTable pose = ReadCsv(Result() / "head_pose.csv");
+  const CsvTable truth = ReadCsv(Take() / "truth" / "head_pose.csv");
+  std::map<int64_t, size_t> truth_row;
+  for (size_t r = 0; r < truth.rows.size(); ++r) truth_row[truth.Integer(r, 0)] = r;
+  ASSERT_EQ(pose.rows.size(), static_cast<size_t>(kFrames));
+  for (size_t r = 0; r < pose.rows.size(); ++r) {
+    const size_t t = truth_row.at(pose.Integer(r, pose.Column("frame")));
+    const auto rotation = [](const CsvTable& table, size_t row) {
+      return RotationVectorToMatrix({table.Number(row, table.Column("rx")),
+                                     table.Number(row, table.Column("ry")),
+                                     table.Number(row, table.Column("rz"))});
+    };
+    const double angle_deg =
+        Eigen::AngleAxisd(rotation(pose, r).transpose() * rotation(truth, t)).angle() * 180 / M_PI;
+    EXPECT_LT(angle_deg, 1.0) << "frame " << r;
+    for (const char* column : {"tx_mm", "ty_mm", "tz_mm"}) {
+      EXPECT_NEAR(pose.Number(r, pose.Column(column)), truth.Number(t, truth.Column(column)), 2.0)
+          << column << " frame " << r;
+    }
+  }
+  const CsvTable muscles = ReadCsv(Result() / "muscles.csv");
+  const CsvTable truth_muscles = ReadCsv(Take() / "truth" / "muscles.csv");
+  double sum_squares = 0;
+  int count = 0;
+  for (size_t r = 0; r < muscles.rows.size(); ++r) {
+    const size_t t = static_cast<size_t>(muscles.Integer(r, 0));
+    for (size_t c = 2; c < truth_muscles.header.size(); ++c) {
+      const std::string& name = truth_muscles.header[c];
+      if (name == "mouth_open" || name.rfind("eyelid_", 0) == 0) continue;
+      const double error =
+          muscles.Number(r, muscles.Column(name)) - truth_muscles.Number(t, static_cast<int>(c));
+      sum_squares += error * error;
+      ++count;
+    }
+  }
+  ASSERT_GT(count, 0);
+  EXPECT_LT(std::sqrt(sum_squares / count), 0.05);
+}
+
+TEST_F(TrackCommandTest, C3dReadsBackAsTheCsv) {
+  ASSERT_EQ(exit_code_, 0);
+  const MarkerTrajectories c3d = ReadC3d(Result() / "markers.c3d");
+  EXPECT_EQ(c3d.frame_count(), kFrames);
+  const auto csv = MarkerPositions(Result() / "markers.csv");
+  size_t valid = 0;
+  for (int f = 0; f < c3d.frame_count(); ++f) {
+    for (int m = 0; m < c3d.marker_count(); ++m) {
+      const MarkerSample& sample = c3d.samples[f][m];
+      const auto it = csv.find({f, c3d.labels[m]});
+      EXPECT_EQ(sample.valid, it != csv.end()) << c3d.labels[m] << " frame " << f;
+      if (!sample.valid || it == csv.end()) continue;
+      ++valid;
+      EXPECT_LT((sample.position_mm - it->second).norm(), 1e-3);  // C3D holds 32-bit floats.
+    }
+  }
+  EXPECT_EQ(valid, csv.size());
+}
+
+TEST_F(TrackCommandTest, SolveFromTheTrackedMarkersMatchesTruth) {
+  ASSERT_EQ(exit_code_, 0);
+  const fs::path solved = *dir_ / "solved";
+  ASSERT_EQ(RunCommand(Binary() + " solve " + (Result() / "markers.c3d").string() + " --out " +
+                       solved.string()),
+            0);
+  for (const char* name :
+       {"head_pose.csv", "muscles.csv", "eyes.csv", "summary.json", "face.glb", "report.html"}) {
+    EXPECT_TRUE(fs::is_regular_file(solved / name)) << name;
+  }
+  const fs::path evaluation = *dir_ / "solved_evaluation.json";
+  ASSERT_EQ(RunCommand(Binary() + " evaluate " + solved.string() + " " +
+                       (Take() / "truth").string() + " --json " + evaluation.string()),
+            0);
+  std::ifstream stream(evaluation);
+  const nlohmann::json errors = nlohmann::json::parse(stream);
+  EXPECT_LT(errors["pose"]["rotation_rms_deg"].get<double>(), 0.5);
+  EXPECT_LT(errors["muscles"]["rms"].get<double>(), 0.05);
+}
+
+TEST_F(TrackCommandTest, GlbPassesTheKhronosValidator) {
+  ASSERT_EQ(exit_code_, 0);
+  const char* source = std::getenv("FACECAP_SOURCE_DIR");
+  ASSERT_NE(source, nullptr);
+  const fs::path web = fs::path(source) / "web";
+  if (!fs::is_directory(web / "node_modules" / "gltf-validator") ||
+      RunCommand("node --version") != 0) {
+    GTEST_SKIP() << "node or web/node_modules missing (npm ci in web/)";
+  }
+  EXPECT_EQ(RunCommand("node " + (web / "tools" / "validate-gltf.mjs").string() + " " +
+                       (Result() / "face.glb").string()),
+            0);
+}
+
+TEST_F(TrackCommandTest, PagesDrawInTheBrowser) {
+  ASSERT_EQ(exit_code_, 0);
+  const char* source = std::getenv("FACECAP_SOURCE_DIR");
+  ASSERT_NE(source, nullptr);
+  const fs::path web = fs::path(source) / "web";
+  if (!fs::is_directory(web / "node_modules" / "playwright-core") ||
+      !fs::exists("/usr/bin/chromium")) {
+    GTEST_SKIP() << "chromium or web/node_modules missing";
+  }
+  EXPECT_EQ(
+      RunCommand("node " + (web / "tests" / "browser_test.mjs").string() + " " + Result().string()),
+      0);
+}
+
+}  // namespace
+}  // namespace facecap
