@@ -1,5 +1,6 @@
 #include "facecap/pipeline/frame_set_processor.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 

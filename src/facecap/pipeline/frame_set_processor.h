@@ -82,7 +82,6 @@ class FrameSetProcessor {
   const MarkerTemplate& layout() const { return tracker_.layout(); }
 
  private:
-  struct Detections;
   void DetectAll(std::span<const cv::Mat> images, const TrackerPrediction* prediction);
   void Reconstruct(FrameSetResult* result);
 

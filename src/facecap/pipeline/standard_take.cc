@@ -26,10 +26,6 @@ void WriteStandardTake(const FaceModel& model, const std::filesystem::path& take
       [&](const std::filesystem::path& path) { WriteLayout(model.layout, path); }, take);
 }
 
-}  // namespace facecap
-
-namespace facecap {
-
 InMemoryTake RenderStandardTake(const FaceModel& model, int frames) {
   InMemoryTake take;
   take.rig = StandardTakeRig();

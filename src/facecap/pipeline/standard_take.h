@@ -2,9 +2,12 @@
 
 // The standard simulated take of facecap demo, facecap bench and the pipeline's tests: the
 // paper's three-camera rig at 640x480, the default face performing the standard script
-// (sim/performance.h), written as a take folder with truth/ (sim/face_take.h).
+// (sim/performance.h), written as a take folder with truth/ (sim/face_take.h) or rendered into
+// memory.
 
 #include <filesystem>
+#include <opencv2/core.hpp>
+#include <vector>
 
 #include "facecap/camera/rig.h"
 #include "facecap/face/face_model.h"
@@ -19,10 +22,6 @@ FaceTakeOptions StandardTakeOptions(const Rig& rig, int frames);
 // Writes the take (rig.yaml, layout.yaml, cam*.mkv, truth/) into `take`.
 void WriteStandardTake(const FaceModel& model, const std::filesystem::path& take, int frames,
                        bool show_progress);
-
-}  // namespace facecap
-
-namespace facecap {
 
 // The standard take's first `frames` frame-sets rendered into memory (no video coding), for
 // measuring the pipeline alone.
