@@ -17,5 +17,6 @@ void AddSolveCommand(CLI::App& app);
 void AddEvaluateCommand(CLI::App& app);
 void AddFaceCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
+void AddCalibrateCommand(CLI::App& app);
 
 }  // namespace facecap::app

@@ -26,6 +26,7 @@ int Run(int argc, const char* const* argv, std::ostream& err) {
   AddEvaluateCommand(app);
   AddFaceCommand(app);
   AddSimulateCommand(app);
+  AddCalibrateCommand(app);
 
   try {
     app.parse(argc, argv);
