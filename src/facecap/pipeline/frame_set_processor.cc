@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "facecap/pipeline/face_template.h"
+#include "facecap/track/face_template.h"
 #include "facecap/util/error.h"
 
 namespace facecap {
@@ -34,7 +34,7 @@ FrameSetProcessor::FrameSetProcessor(const Rig& rig, const FaceModel& model,
     : rig_(rig),
       options_((options.Check(), options)),
       reconstructor_(rig, options.reconstruction),
-      tracker_(MakeMarkerTemplate(model, "face model layout"), options.tracker),
+      tracker_(MarkerTemplateFromFaceModel(model), options.tracker),
       solver_(model, options.solver),
       parallel_(std::min<int>(options.threads, static_cast<int>(rig.cameras.size()))) {
   for (size_t c = 0; c < rig.cameras.size(); ++c) detectors_.emplace_back(options.detector);

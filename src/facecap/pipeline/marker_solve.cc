@@ -12,9 +12,9 @@
 #include "facecap/io/csv.h"
 #include "facecap/io/report_page.h"
 #include "facecap/pipeline/expression_solver.h"
-#include "facecap/pipeline/face_template.h"
 #include "facecap/pipeline/output_folder.h"
 #include "facecap/pipeline/result_files.h"
+#include "facecap/track/face_template.h"
 #include "facecap/util/atomic_file.h"
 #include "facecap/util/error.h"
 
@@ -113,7 +113,7 @@ nlohmann::ordered_json SolveMarkers(const fs::path& markers_path, const fs::path
   options.Check();
   const auto start = std::chrono::steady_clock::now();
   const MarkerTrajectories trajectories = ReadLabelledMarkers(markers_path, options.fps);
-  const MarkerTemplate layout = MakeMarkerTemplate(model, "face model layout");
+  const MarkerTemplate layout = MarkerTemplateFromFaceModel(model);
 
   // Labels to layout markers; every label must be known.
   std::vector<int> layout_of_label(trajectories.labels.size(), -1);
