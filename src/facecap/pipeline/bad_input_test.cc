@@ -2,6 +2,8 @@
 // is wrong, exit code 3 (exit_codes.h), and no result folder left behind, staged or not.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "facecap/face/deformation.h"
 #include "facecap/face/face_model.h"
 

@@ -1,9 +1,13 @@
 #include "facecap/pipeline/marker_solve.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
+#include <iterator>
+#include <limits>
 #include <map>
+#include <memory>
 
 #include "facecap/face/eye_status.h"
 #include "facecap/face/marker_layout.h"

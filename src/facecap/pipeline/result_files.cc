@@ -1,6 +1,7 @@
 #include "facecap/pipeline/result_files.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <set>

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <opencv2/imgproc.hpp>
 #include <optional>
@@ -276,9 +277,9 @@ nlohmann::ordered_json TrackTake(const fs::path& take, const fs::path& out,
   const double pipeline_s = times.detect_s + times.reconstruct_s + times.track_s + times.solve_s;
   nlohmann::ordered_json summary;
   summary["take"] = take.string();
-  for (const auto& [key, value] : TrackingSummaryToJson(processor.tracker().summary()).items()) {
-    summary[key] = value;
-  }
+  const nlohmann::json tracking = TrackingSummaryToJson(processor.tracker().summary());
+  for (const auto& [key, value] : tracking.items()) summary[key] = value;
+
   summary["fps"] = options.fps;
   summary["cameras"] = rig.cameras.size();
   summary["markers"] = layout.size();

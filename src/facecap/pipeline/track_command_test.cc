@@ -4,6 +4,8 @@
 // test (issue 10).
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <cstdlib>
