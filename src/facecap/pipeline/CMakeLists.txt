@@ -1,7 +1,7 @@
 facecap_library(pipeline
   SOURCES expression_solver.cc parallel_for.cc frame_set_processor.cc
           output_folder.cc result_files.cc evaluation.cc take_tracking.cc marker_solve.cc
-          face_performer.cc standard_take.cc pipeline_speed.cc
+          standard_take.cc pipeline_speed.cc
   DEPS facecap_track facecap_sim facecap_recon facecap_detect facecap_render facecap_io
        facecap_face Threads::Threads nlohmann_json::nlohmann_json)
 facecap_test(pipeline track_command_test)

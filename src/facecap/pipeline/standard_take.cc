@@ -2,7 +2,7 @@
 
 #include "facecap/camera/standard_rigs.h"
 #include "facecap/face/marker_layout.h"
-#include "facecap/pipeline/face_performer.h"
+#include "facecap/sim/face_performer.h"
 
 namespace facecap {
 

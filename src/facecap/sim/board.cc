@@ -40,8 +40,8 @@ double ParsePositive(const std::string& text, const std::string& part, const cha
   return value;
 }
 
-}  // namespace
-
+// cv::aruco dictionary by name ("DICT_4X4_50" or "4X4_50"); throws facecap::Error naming --board.
+// Internal: calib/board.h has the public one, which sim does not link.
 int ArucoDictionaryId(const std::string& name) {
   static const char* const kNames[] = {
       "4X4_50",  "4X4_100",  "4X4_250", "4X4_1000", "5X5_50",        "5X5_100",
@@ -55,6 +55,8 @@ int ArucoDictionaryId(const std::string& name) {
   throw BadInput("--board", "unknown ArUco dictionary '" + name + "'",
                  "use one of DICT_4X4_50 ... DICT_7X7_1000 or DICT_ARUCO_ORIGINAL");
 }
+
+}  // namespace
 
 BoardSpec BoardSpec::Parse(const std::string& text) {
   const std::vector<std::string> parts = Split(text, ':');

@@ -70,7 +70,4 @@ class Board {
   cv::Ptr<cv::aruco::CharucoBoard> charuco_;
 };
 
-// cv::aruco dictionary by name ("DICT_4X4_50" or "4X4_50"); throws facecap::Error naming --board.
-int ArucoDictionaryId(const std::string& name);
-
 }  // namespace facecap
