@@ -246,6 +246,10 @@ nlohmann::ordered_json TrackTake(const fs::path& take, const fs::path& out,
     if (debug) debug->Add(rig, result);
     result.detections.clear();
     result.point_details.clear();
+    // Why tracking has not started yet, once, so that a take that never labels says why.
+    if (!result.tracked.labelled && !result.tracked.discarded && f == 0) {
+      notes.push_back("frame 0 not labelled: " + result.tracked.message);
+    }
     tracked.push_back(result.tracked);
     solved.push_back(std::move(frame));
     results.push_back(std::move(result));
