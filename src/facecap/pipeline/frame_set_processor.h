@@ -41,7 +41,8 @@ struct PipelineOptions {
   // (42 of 48 on its first frame).
   TrackerOptions tracker = [] {
     TrackerOptions options;
-    options.initial.min_labelled_fraction = 0.8;
+    options.initial.min_labelled_fraction = 0.7;
+    options.initial.icp.initial_gate_mm = 60.0;
     return options;
   }();
   MuscleSolverOptions solver;
