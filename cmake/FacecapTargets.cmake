@@ -22,17 +22,19 @@ function(facecap_library layer)
   facecap_target_defaults(${target})
 endfunction()
 
-# facecap_test(<layer> <name> [USES_GL] [SLOW] [DEPS ...]): builds <name>.cc into a GoogleTest
-# program and registers it as <layer>/<name>. Tests run from the build tree with
+# facecap_test(<layer> <name> [USES_GL] [USES_BROWSER] [SLOW] [DEPS ...]): builds <name>.cc into
+# a GoogleTest program and registers it as <layer>/<name>. Tests run from the build tree with
 # FACECAP_SOURCE_DIR set, so they can find the repository's data files. SLOW: labelled `slow`, run
-# by `make test` but not again under the sanitizers. USES_GL: the test renders through Mesa, whose
+# by `make test` but not again under the sanitizers. USES_BROWSER: drives headless Chromium; such
+# tests run one at a time, since two browsers on two cores starve each other's animation frames.
+# USES_GL: the test renders through Mesa, whose
 # llvmpipe JIT keeps allocations LeakSanitizer cannot attribute (no symbols, no frames), so leak
 # checking is off for it; AddressSanitizer's other checks stay on.
 function(facecap_test layer name)
   if(NOT FACECAP_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(ARG "USES_GL;SLOW" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "USES_GL;USES_BROWSER;SLOW" "" "DEPS" ${ARGN})
   set(target ${layer}_${name})
   add_executable(${target} ${name}.cc)
   target_link_libraries(${target} PRIVATE facecap_${layer} ${ARG_DEPS} GTest::gtest GTest::gtest_main)
@@ -40,6 +42,9 @@ function(facecap_test layer name)
   add_test(NAME ${layer}/${name} COMMAND ${target})
   set_tests_properties(${layer}/${name} PROPERTIES
     ENVIRONMENT "FACECAP_SOURCE_DIR=${PROJECT_SOURCE_DIR};FACECAP_BINARY=$<TARGET_FILE:facecap>")
+  if(ARG_USES_BROWSER)
+    set_tests_properties(${layer}/${name} PROPERTIES RESOURCE_LOCK chromium)
+  endif()
   if(ARG_SLOW)
     set_tests_properties(${layer}/${name} PROPERTIES LABELS slow)
   endif()

@@ -81,11 +81,15 @@ try {
     check('moving the slider changes the face', !first.equals(second));
     const label = await page.textContent('#frame-label');
     check('the frame label follows the slider', label.includes(`frame ${Math.floor(frames / 2)}`), label);
+    // Play until the timeline moves (a loaded machine may give the page few animation frames),
+    // then pause.
+    const before = Number(await page.inputValue('#timeline'));
     await page.click('#play');
-    await page.waitForTimeout(400);
+    await page.waitForFunction((start) => Number(document.getElementById('timeline').value) !== start,
+      before, { timeout: 10000 }).catch(() => {});
     await page.click('#play');
     const after = Number(await page.inputValue('#timeline'));
-    check('play advances the timeline', after !== Math.floor(frames / 2), `frame ${after}`);
+    check('play advances the timeline', after !== before, `frame ${before} -> ${after}`);
     check('no network requests', requests.length === 0, requests.slice(0, 3).join(' '));
     check('no console errors', errors.length === 0, errors.slice(0, 3).join(' | '));
     await page.close();

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <Eigen/Geometry>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -236,13 +237,17 @@ TEST_F(TrackCommandTest, PagesDrawInTheBrowser) {
   const char* source = std::getenv("FACECAP_SOURCE_DIR");
   ASSERT_NE(source, nullptr);
   const fs::path web = fs::path(source) / "web";
-  if (!fs::is_directory(web / "node_modules" / "playwright-core") ||
-      !fs::exists("/usr/bin/chromium")) {
-    GTEST_SKIP() << "chromium or web/node_modules missing";
-  }
-  EXPECT_EQ(
-      RunCommand("node " + (web / "tests" / "browser_test.mjs").string() + " " + Result().string()),
-      0);
+  // scripts/install-deps.sh installs both; without them this test fails rather than skips.
+  ASSERT_TRUE(fs::is_directory(web / "node_modules" / "playwright-core"));
+  ASSERT_TRUE(fs::exists("/usr/bin/chromium"));
+  const std::string command =
+      "node " + (web / "tests" / "browser_test.mjs").string() + " " + Result().string() + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::string output;
+  char buffer[512];
+  while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) output.append(buffer, n);
+  EXPECT_EQ(::pclose(pipe), 0) << output;
+  EXPECT_NE(output.find(" 0 failed"), std::string::npos) << output;
 }
 
 }  // namespace
