@@ -4,8 +4,8 @@ facecap_library(pipeline
           standard_take.cc pipeline_speed.cc
   DEPS facecap_track facecap_sim facecap_recon facecap_detect facecap_render facecap_io
        facecap_face Threads::Threads nlohmann_json::nlohmann_json)
-facecap_test(pipeline track_command_test USES_BROWSER)
-facecap_test(pipeline bad_input_test)
+facecap_test(pipeline track_command_test USES_BROWSER USES_GL)
+facecap_test(pipeline bad_input_test USES_GL)
 facecap_test(pipeline expression_solver_test)
 facecap_test(pipeline output_folder_test)
 facecap_test(pipeline evaluation_test)
