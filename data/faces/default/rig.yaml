@@ -84,8 +84,8 @@ markers:
   - { name: mouth_corner_right, group: mouth, role: corner_right, diameter_mm: 6, position_mm: [ -27.00, -68.00, 77.58 ] }
   - { name: mouth_upper_left, group: mouth, role: upper_left, diameter_mm: 5, position_mm: [ 10.00, -64.60, 95.80 ] }
   - { name: mouth_upper_right, group: mouth, role: upper_right, diameter_mm: 5, position_mm: [ -10.00, -64.60, 95.79 ] }
-  - { name: mouth_lower_left, group: mouth, role: lower_left, diameter_mm: 5, position_mm: [ 10.00, -72.20, 86.59 ] }
-  - { name: mouth_lower_right, group: mouth, role: lower_right, diameter_mm: 5, position_mm: [ -10.00, -72.20, 86.60 ] }
+  - { name: mouth_lower_left, group: mouth, role: lower_left, diameter_mm: 5, position_mm: [ 10.00, -72.20, 94.18 ] }
+  - { name: mouth_lower_right, group: mouth, role: lower_right, diameter_mm: 5, position_mm: [ -10.00, -72.20, 94.18 ] }
   - { name: cheekbone_left, group: cheek_left, role: cheekbone, diameter_mm: 6, position_mm: [ 46.00, -22.00, 78.70 ] }
   - { name: cheekbone_right, group: cheek_right, role: cheekbone, diameter_mm: 6, position_mm: [ -46.00, -22.00, 78.70 ] }
   - { name: cheek_lower_left, group: cheek_left, role: lower, diameter_mm: 6, position_mm: [ 44.00, -58.00, 64.65 ] }
@@ -97,7 +97,7 @@ markers:
   - { name: nose_ala_left, group: nose, role: ala_left, diameter_mm: 5, position_mm: [ 15.00, -44.00, 98.00 ] }
   - { name: nose_ala_right, group: nose, role: ala_right, diameter_mm: 5, position_mm: [ -15.00, -44.00, 98.00 ] }
   - { name: chin_center, group: chin, role: center, diameter_mm: 6, position_mm: [ 0.00, -102.00, 80.45 ] }
-  - { name: chin_upper, group: chin, role: mentolabial, diameter_mm: 6, position_mm: [ 0.00, -86.00, 79.06 ] }
+  - { name: chin_upper, group: chin, role: mentolabial, diameter_mm: 6, position_mm: [ 0.00, -86.00, 81.17 ] }
   - { name: jaw_left, group: jaw, role: angle_left, diameter_mm: 6, position_mm: [ 40.00, -84.00, 45.10 ] }
   - { name: jaw_right, group: jaw, role: angle_right, diameter_mm: 6, position_mm: [ -40.00, -84.00, 45.08 ] }
   - { name: jaw_front_left, group: jaw, role: front_left, diameter_mm: 6, position_mm: [ 28.00, -100.00, 42.49 ] }

@@ -25,7 +25,7 @@ struct DefaultHeadShape {
   static constexpr double kEyeHalfWidth = 12.5;      // Canthi at x_eye = +-12.5 mm.
   static constexpr double kUpperMarginAngle = 0.42;  // rad above the eye's forward axis.
   static constexpr double kLowerMarginAngle = 0.30;  // rad below it.
-  static constexpr double kLipLineY = -60.0;         // The mouth slit.
+  static constexpr double kLipLineY = -68.0;         // The mouth slit (the rig's lip_line_y_mm).
   static constexpr double kLipGap = 1.0;             // Lips parted by 1 mm in neutral.
   static constexpr double kMouthHalfWidth = 24.0;    // Mouth corners at x = +-24 mm.
 };
