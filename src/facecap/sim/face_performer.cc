@@ -1,5 +1,6 @@
 #include "facecap/sim/face_performer.h"
 
+#include <Eigen/Geometry>
 #include <fstream>
 #include <sstream>
 
@@ -28,6 +29,13 @@ PerformerShape FacePerformer::Deform(const Eigen::VectorXd& contractions) const 
   shape.vertex_normals = std::move(face.vertex_normals);
   shape.marker_positions = std::move(face.marker_positions);
   shape.marker_normals = std::move(face.marker_normals);
+  // The sequential deformation turns the jaw's fully weighted vertices (the chin, the middle of
+  // the lower lip) about the hinge by c times the full angle: the bone turns with them.
+  const Jaw& jaw = model_.muscles.jaw;
+  const double angle = contractions[MouthOpenIndex(model_.muscles)] * jaw.max_angle_rad;
+  const Eigen::Matrix3d rotation =
+      Eigen::AngleAxisd(angle, jaw.axis.normalized()).toRotationMatrix();
+  shape.jaw_from_neutral_jaw = Rigid3(rotation, jaw.hinge_mm - rotation * jaw.hinge_mm);
   return shape;
 }
 

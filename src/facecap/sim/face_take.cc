@@ -26,6 +26,8 @@ constexpr float kTeethAlbedo = 0.95f;
 constexpr float kCavityAlbedo = 0.04f;
 constexpr float kOccluderAlbedo = 0.05f;
 constexpr int kOccluderFrames = 12;  // Within the 5-20 frames of issue 4.
+// Teeth in camera 0 count as visible (events.csv) from this many square pixels of them seen lit.
+constexpr double kTeethVisibleAreaPx = 12;
 constexpr int kDarkCameraFrames = 10;
 
 // Van der Corput radical inverse: well spread sub-pixel offsets for any number of passes.
@@ -37,12 +39,75 @@ float RadicalInverse(int index, int base) {
 
 Eigen::Vector3f ToFloat(const Eigen::Vector3d& v) { return v.cast<float>(); }
 
+double SmoothStep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3 - 2 * x);
+}
+
+// Square pixels of `mesh` (rig frame) the rasteriser's last pass shows: the projected area of
+// the triangles whose corners all lie on the drawn surface (1 mm of depth tolerance).
+double SeenAreaPx(const Rasterizer& rasterizer, const RenderMesh& mesh) {
+  const Camera& camera = rasterizer.camera();
+  std::vector<Eigen::Vector2d> pixels(mesh.positions_in_rig.size());
+  std::vector<bool> seen(mesh.positions_in_rig.size(), false);
+  for (size_t v = 0; v < mesh.positions_in_rig.size(); ++v) {
+    const Eigen::Vector3d point_in_cam =
+        camera.cam_from_rig * mesh.positions_in_rig[v].cast<double>();
+    if (point_in_cam.z() <= 0) continue;
+    pixels[v] = camera.ProjectFromCam(point_in_cam);
+    const int x = static_cast<int>(std::lround(pixels[v].x()));
+    const int y = static_cast<int>(std::lround(pixels[v].y()));
+    if (x < 0 || y < 0 || x >= camera.image_width || y >= camera.image_height) continue;
+    const float inverse_depth = rasterizer.InverseDepthAt(x, y);
+    seen[v] = inverse_depth > 0 && 1.0 / inverse_depth > point_in_cam.z() - 1.0;
+  }
+  double area = 0;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    if (!seen[t[0]] || !seen[t[1]] || !seen[t[2]]) continue;
+    const Eigen::Vector2d a = pixels[t[1]] - pixels[t[0]], b = pixels[t[2]] - pixels[t[0]];
+    area += 0.5 * std::abs(a.x() * b.y() - a.y() * b.x());
+  }
+  return area;
+}
+
 // A rectangle mesh in the face frame facing +z (out of the face).
 RenderMesh FaceFrameRectangle(const Eigen::Vector3d& centre, double half_x, double half_y,
                               int cells, float albedo, float gloss) {
   RenderMesh mesh = MakeRectangleMesh(ToFloat(centre), {static_cast<float>(half_x), 0, 0},
                                       {0, static_cast<float>(half_y), 0}, cells, albedo);
   mesh.gloss.assign(mesh.positions_in_rig.size(), gloss);
+  return mesh;
+}
+
+// A row of teeth in the face frame: a strip from y_edge (the biting edge) to y_root, bent into
+// an arch whose front follows z = front_z - curvature x^2 for |x| <= half_width, facing out.
+RenderMesh DentalArch(double half_width, double y_edge, double y_root, double front_z,
+                      double curvature) {
+  constexpr int kColumns = 16, kRows = 4;
+  RenderMesh mesh;
+  for (int i = 0; i <= kRows; ++i) {
+    for (int j = 0; j <= kColumns; ++j) {
+      const double x = half_width * (2.0 * j / kColumns - 1);
+      const double y = y_edge + (y_root - y_edge) * i / kRows;
+      mesh.positions_in_rig.push_back(ToFloat({x, y, front_z - curvature * x * x}));
+      mesh.normals_in_rig.push_back(ToFloat(Eigen::Vector3d(2 * curvature * x, 0, 1).normalized()));
+      mesh.albedo.push_back(kTeethAlbedo);
+      mesh.gloss.push_back(0.6f);
+    }
+  }
+  const bool edge_below = y_edge < y_root;  // Counter-clockwise seen from the front.
+  for (int i = 0; i < kRows; ++i) {
+    for (int j = 0; j < kColumns; ++j) {
+      const int a = i * (kColumns + 1) + j, b = a + 1, c = a + kColumns + 1, d = c + 1;
+      if (edge_below) {
+        mesh.triangles.emplace_back(a, b, d);
+        mesh.triangles.emplace_back(a, d, c);
+      } else {
+        mesh.triangles.emplace_back(a, d, b);
+        mesh.triangles.emplace_back(a, c, d);
+      }
+    }
+  }
   return mesh;
 }
 
@@ -94,8 +159,13 @@ struct FaceTakeRenderer::State {
   std::vector<RenderMesh> props_in_face;  // Cavity, teeth: face-frame geometry.
   std::vector<RenderMesh> props;          // The same, in the rig frame per pass.
   std::vector<bool> prop_is_lower_teeth;
+  std::vector<bool> prop_is_teeth;
   RenderMesh occluder_in_face, occluder;
-  std::vector<int> lower_lip_markers;
+  // Lip markers: their gap beyond the neutral one says how much light enters the mouth.
+  std::vector<int> upper_lip_markers, lower_lip_markers;
+  double neutral_lip_gap_mm = 0;
+  // Frames where camera 0 sees the teeth lit (for events.csv), with the largest area seen.
+  std::vector<std::pair<int, double>> teeth_seen_area_px;
   std::map<int, PerformerShape> shapes;
   PerformerShape neutral;
   int occluder_start = -1, dark_start = -1, dark_camera = -1;
@@ -199,33 +269,63 @@ FaceTakeRenderer::FaceTakeRenderer(const Rig& rig, const Performer& performer,
   }
 
   // The mouth: a dark cavity behind the lips, and in the stress preset the teeth in front of
-  // it, bright blobs that are not markers when the mouth opens. Placed from the mouth markers.
-  std::vector<int> mouth;
+  // it, bright blobs that are not markers when the mouth opens. Placed from the mouth markers:
+  // the lip slit halfway between the upper and lower lip markers, the lips' front a parabola
+  // through the upper lip markers and the corners. The upper teeth sit on the skull, their edge
+  // 3.5 mm below the slit (some 4 mm below the upper lip's edge, as upper incisors show in
+  // speech); the lower teeth 1.5 mm behind them with their edge 1.5 mm above the slit (2 mm above
+  // the lower lip's edge; an overbite of 5 mm), carried by the jaw. The upper teeth's front lies
+  // 6.5 mm behind the lip markers' parabola, inside the lips, so that closed lips hide them.
+  std::vector<int> mouth, corners;
   for (size_t m = 0; m < markers.size(); ++m) {
-    if (markers[m].group == "mouth") mouth.push_back(static_cast<int>(m));
-    if (markers[m].group == "mouth" && markers[m].role.rfind("lower", 0) == 0)
-      s.lower_lip_markers.push_back(static_cast<int>(m));
+    if (markers[m].group != "mouth") continue;
+    mouth.push_back(static_cast<int>(m));
+    if (markers[m].role.rfind("upper", 0) == 0) s.upper_lip_markers.push_back(static_cast<int>(m));
+    if (markers[m].role.rfind("lower", 0) == 0) s.lower_lip_markers.push_back(static_cast<int>(m));
+    if (markers[m].role.rfind("corner", 0) == 0) corners.push_back(static_cast<int>(m));
   }
+  auto mean_of = [&](const std::vector<int>& indices, const std::vector<Eigen::Vector3d>& points) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int m : indices) sum += points[m];
+    return Eigen::Vector3d(sum / static_cast<double>(indices.size()));
+  };
   if (!mouth.empty()) {
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    const Eigen::Vector3d centre = mean_of(mouth, s.neutral.marker_positions);
     double half_width = 0;
-    for (int m : mouth) centre += s.neutral.marker_positions[m];
-    centre /= static_cast<double>(mouth.size());
     for (int m : mouth)
       half_width = std::max(half_width, std::abs(s.neutral.marker_positions[m].x() - centre.x()));
     s.props_in_face.push_back(FaceFrameRectangle(centre + Eigen::Vector3d(0, 0, -14),
                                                  0.8 * half_width, 14, 6, kCavityAlbedo, 0));
     s.prop_is_lower_teeth.push_back(false);
-    if (options.stress) {
-      s.props_in_face.push_back(FaceFrameRectangle(centre + Eigen::Vector3d(0, 3.0, -3.5),
-                                                   0.55 * half_width, 3.2, 8, kTeethAlbedo, 0.6f));
-      s.prop_is_lower_teeth.push_back(false);
-      s.props_in_face.push_back(FaceFrameRectangle(centre + Eigen::Vector3d(0, -3.0, -4.5),
-                                                   0.5 * half_width, 3.0, 8, kTeethAlbedo, 0.6f));
-      s.prop_is_lower_teeth.push_back(true);
-    }
-    s.props = s.props_in_face;
+    s.prop_is_teeth.push_back(false);
   }
+  if (!s.upper_lip_markers.empty() && !s.lower_lip_markers.empty()) {
+    const Eigen::Vector3d upper = mean_of(s.upper_lip_markers, s.neutral.marker_positions);
+    const Eigen::Vector3d lower = mean_of(s.lower_lip_markers, s.neutral.marker_positions);
+    s.neutral_lip_gap_mm = (upper - lower).norm();
+    if (options.stress && !corners.empty()) {
+      const Eigen::Vector3d corner = mean_of(corners, s.neutral.marker_positions);
+      double upper_x = 0, corner_x = 0;
+      for (int m : s.upper_lip_markers) upper_x += std::abs(s.neutral.marker_positions[m].x());
+      for (int m : corners) corner_x += std::abs(s.neutral.marker_positions[m].x());
+      upper_x /= static_cast<double>(s.upper_lip_markers.size());
+      corner_x /= static_cast<double>(corners.size());
+      const double curvature =
+          std::max(0.0, (upper.z() - corner.z()) / (corner_x * corner_x - upper_x * upper_x));
+      const double lips_front_z = upper.z() + curvature * upper_x * upper_x;
+      const double slit_y = 0.5 * (upper.y() + lower.y());
+      const double teeth_half_width = 0.6 * corner_x;
+      s.props_in_face.push_back(
+          DentalArch(teeth_half_width, slit_y - 3.5, slit_y + 5, lips_front_z - 6.5, curvature));
+      s.prop_is_lower_teeth.push_back(false);
+      s.prop_is_teeth.push_back(true);
+      s.props_in_face.push_back(DentalArch(0.9 * teeth_half_width, slit_y + 1.5, slit_y - 6,
+                                           lips_front_z - 8, curvature));
+      s.prop_is_lower_teeth.push_back(true);
+      s.prop_is_teeth.push_back(true);
+    }
+  }
+  s.props = s.props_in_face;
 
   // Eyes: the lid markers and their neutral distance (paper section 5.2).
   for (size_t m = 0; m < markers.size(); ++m) {
@@ -276,6 +376,18 @@ std::vector<PerformanceEvent> FaceTakeRenderer::Events() const {
                           std::to_string(kDarkCameraFrames) + " frames (to frame " +
                           std::to_string(s.dark_start + kDarkCameraFrames - 1) + ")"});
   }
+  // Spans of consecutive frames in which camera 0 saw the teeth lit.
+  const auto& seen = s.teeth_seen_area_px;
+  for (size_t begin = 0, end; begin < seen.size(); begin = end) {
+    double largest_px = seen[begin].second;
+    for (end = begin + 1; end < seen.size() && seen[end].first == seen[end - 1].first + 1; ++end)
+      largest_px = std::max(largest_px, seen[end].second);
+    char detail[128];
+    std::snprintf(detail, sizeof(detail),
+                  "teeth seen by camera 0 for %d frames (to frame %d), up to %.0f px",
+                  static_cast<int>(end - begin), seen[end - 1].first, largest_px);
+    events.push_back({seen[begin].first, "teeth", detail});
+  }
   std::stable_sort(events.begin(), events.end(),
                    [](const auto& a, const auto& b) { return a.frame < b.frame; });
   return events;
@@ -293,6 +405,7 @@ FaceTakeRenderer::FrameTruth FaceTakeRenderer::Render(int frame) {
   // The scene at time t + delta: the shape interpolated between this frame's and the
   // neighbouring frame's deformation, the head pose exact.
   std::vector<const RenderMesh*> meshes;
+  float teeth_light = 0;
   auto set_scene = [&](double delta) {
     const float alpha = static_cast<float>(std::abs(delta) * s.options.fps);
     const PerformerShape& other = delta >= 0 ? next : previous;
@@ -314,20 +427,46 @@ FaceTakeRenderer::FrameTruth FaceTakeRenderer::Render(int frame) {
           alpha * (ToFloat(other.marker_positions[m]) - ToFloat(current.marker_positions[m]));
       s.discs[m].centre_in_rig = rotation * p + translation;
     }
-    Eigen::Vector3f jaw_drop = Eigen::Vector3f::Zero();
-    for (int m : s.lower_lip_markers) {
-      jaw_drop += 0.8f * ToFloat(current.marker_positions[m] - s.neutral.marker_positions[m]) /
-                  static_cast<float>(s.lower_lip_markers.size());
+    // The lower teeth ride on the jaw (its pose blended like the skin); the teeth are lit as far
+    // as the lips part: the rasteriser casts no shadows, and between closed lips no light
+    // reaches them (a gap of 1 mm lets in none, 6 mm full light).
+    const Rigid3& jaw_now = current.jaw_from_neutral_jaw;
+    const Rigid3& jaw_other = other.jaw_from_neutral_jaw;
+    auto lip_gap_mm = [&](const PerformerShape& shape) {
+      Eigen::Vector3d upper = Eigen::Vector3d::Zero(), lower = Eigen::Vector3d::Zero();
+      for (int m : s.upper_lip_markers) upper += shape.marker_positions[m];
+      for (int m : s.lower_lip_markers) lower += shape.marker_positions[m];
+      return (upper / static_cast<double>(s.upper_lip_markers.size()) -
+              lower / static_cast<double>(s.lower_lip_markers.size()))
+                 .norm() -
+             s.neutral_lip_gap_mm;
+    };
+    teeth_light = 0;
+    if (!s.upper_lip_markers.empty() && !s.lower_lip_markers.empty()) {
+      const double gap = lip_gap_mm(current) + alpha * (lip_gap_mm(other) - lip_gap_mm(current));
+      teeth_light = static_cast<float>(SmoothStep((gap - 1) / 5));
     }
     meshes.assign(1, &s.face);
     for (size_t i = 0; i < s.props.size(); ++i) {
-      const Eigen::Vector3f shift = s.prop_is_lower_teeth[i] ? jaw_drop : Eigen::Vector3f::Zero();
-      for (size_t v = 0; v < s.props[i].positions_in_rig.size(); ++v) {
-        s.props[i].positions_in_rig[v] =
-            rotation * (s.props_in_face[i].positions_in_rig[v] + shift) + translation;
-        s.props[i].normals_in_rig[v] = rotation * s.props_in_face[i].normals_in_rig[v];
+      RenderMesh& prop = s.props[i];
+      const RenderMesh& prop_in_face = s.props_in_face[i];
+      for (size_t v = 0; v < prop.positions_in_rig.size(); ++v) {
+        Eigen::Vector3f p = prop_in_face.positions_in_rig[v];
+        Eigen::Vector3f n = prop_in_face.normals_in_rig[v];
+        if (s.prop_is_lower_teeth[i]) {
+          const Eigen::Vector3d p_neutral = p.cast<double>(), n_neutral = n.cast<double>();
+          const Eigen::Vector3f p_now = ToFloat(jaw_now * p_neutral);
+          p = p_now + alpha * (ToFloat(jaw_other * p_neutral) - p_now);
+          n = ToFloat(jaw_now.rotation * n_neutral);
+        }
+        prop.positions_in_rig[v] = rotation * p + translation;
+        prop.normals_in_rig[v] = rotation * n;
+        if (s.prop_is_teeth[i]) {
+          prop.albedo[v] = kCavityAlbedo + teeth_light * (kTeethAlbedo - kCavityAlbedo);
+          prop.gloss[v] = teeth_light * prop_in_face.gloss[v];
+        }
       }
-      meshes.push_back(&s.props[i]);
+      meshes.push_back(&prop);
     }
     if (occluded) {
       // The occluder sweeps across the left cheek, some 50 mm in front of the skin.
@@ -376,6 +515,14 @@ FaceTakeRenderer::FrameTruth FaceTakeRenderer::Render(int frame) {
         s.rasterizers[c].DrawPass(meshes, s.discs, s.options.lighting, jitter, 1.0f / passes);
       }
       if (k != 0) continue;
+      if (c == 0 && !dark[c] && teeth_light >= 0.5f) {
+        double teeth_area_px = 0;
+        for (size_t i = 0; i < s.props.size(); ++i) {
+          if (s.prop_is_teeth[i]) teeth_area_px += SeenAreaPx(s.rasterizers[c], s.props[i]);
+        }
+        if (teeth_area_px >= kTeethVisibleAreaPx)
+          s.teeth_seen_area_px.emplace_back(frame, teeth_area_px);
+      }
       for (size_t m = 0; m < s.discs.size(); ++m) {
         const DiscVisibility visibility =
             MeasureDiscVisibility(s.rasterizers[c], truth.markers_in_rig[m],

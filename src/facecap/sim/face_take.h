@@ -81,7 +81,8 @@ class FaceTakeRenderer {
   FrameTruth Render(int frame);
 
   const Performance& performance() const;
-  // Events of the stress preset's props (occluder, dark camera) on top of the performance's.
+  // Events of the stress preset's props (occluder, dark camera, and the teeth seen by camera 0 in
+  // the frames rendered so far) on top of the performance's.
   std::vector<PerformanceEvent> Events() const;
 
  private:

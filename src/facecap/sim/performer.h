@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "facecap/geometry/rigid3.h"
+
 namespace facecap {
 
 struct PerformerMarker {
@@ -26,6 +28,9 @@ struct PerformerShape {
   std::vector<Eigen::Vector3d> vertex_normals;    // Unit, outward.
   std::vector<Eigen::Vector3d> marker_positions;  // In marker order.
   std::vector<Eigen::Vector3d> marker_normals;    // Unit surface normals at the markers.
+  // How the jaw bone moved from the neutral face: x_face = R x_neutral + t for a point it carries
+  // rigidly (the lower teeth). Identity for a head without a jaw.
+  Rigid3 jaw_from_neutral_jaw;
 };
 
 class Performer {

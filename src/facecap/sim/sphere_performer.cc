@@ -9,6 +9,7 @@ namespace facecap {
 
 namespace {
 constexpr double kRadiusMm = 90;
+constexpr double kJawDropMm = 15;  // How far the jaw lowers the lower face at mouth_open 1.
 
 // Unit direction from the centre at azimuth (toward the subject's left, deg) and elevation
 // (up, deg), 0/0 being straight out of the face (+z).
@@ -94,11 +95,11 @@ Eigen::Vector3d SpherePerformer::Displace(const Eigen::Vector3d& point,
     const double weight = std::exp(-(point - corner).squaredNorm() / (2 * 12.0 * 12.0));
     moved += c[side] * weight * Eigen::Vector3d(side == 0 ? 5 : -5, 6, 0);
   }
-  // Jaw: the face below the lip line (elevation -37 deg) lowers by up to 15 mm.
+  // Jaw: the face below the lip line (elevation -37 deg) lowers by up to kJawDropMm.
   const double elevation = std::asin(std::clamp(direction.y(), -1.0, 1.0)) * 180 / std::numbers::pi;
   const double jaw =
       std::clamp((-37 - elevation) / 4 + 0.5, 0.0, 1.0) * (direction.z() > 0 ? 1 : 0);
-  moved.y() -= 15 * c[2] * jaw;
+  moved.y() -= kJawDropMm * c[2] * jaw;
   // Eyelids: the lid markers move toward the eye's centre line.
   for (int side = 0; side < 2; ++side) {
     const Eigen::Vector3d eye = kRadiusMm * Direction(side == 0 ? 21 : -21, 0);
@@ -121,6 +122,7 @@ PerformerShape SpherePerformer::Deform(const Eigen::VectorXd& contractions) cons
     shape.marker_positions.push_back(Displace(kRadiusMm * direction, contractions));
     shape.marker_normals.push_back(direction);
   }
+  shape.jaw_from_neutral_jaw.translation = Eigen::Vector3d(0, -kJawDropMm * contractions[2], 0);
   return shape;
 }
 
