@@ -1,0 +1,135 @@
+// The stress preset's props on the default face head (issue 4): teeth when the mouth opens, the
+// occluder, the black camera. Only the frames looked at are rendered.
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "facecap/camera/standard_rigs.h"
+#include "facecap/face/face_model.h"
+#include "facecap/sim/face_performer.h"
+#include "facecap/sim/face_take.h"
+
+namespace facecap {
+namespace {
+
+// The stress take of 300 frames: surprise holds the mouth open around frame 105, the occluder
+// passes over frames 90-101, camera 1 is black over frames 165-174.
+constexpr int kClosedFrame = 0;
+constexpr int kBeforeOcclusionFrame = 89;
+constexpr int kOccludedFrame = 96;
+constexpr int kOpenFrame = 105;
+constexpr int kDarkFrame = 168;
+// Teeth (albedo 0.95) come out above this grey level, the skin around the mouth near 85.
+constexpr int kBrightGrey = 150;
+
+struct Scene {
+  Rig rig;
+  FacePerformer performer{DefaultFaceModel()};
+  FaceTakeOptions options = FaceTakeOptions::Stress();
+  Scene() {
+    StandardRigOptions rig_options;
+    rig = MakePaperRig(rig_options);
+    options.show_progress = false;
+    options.target_in_rig = StandardRigTargetInRig(rig, rig_options);
+  }
+};
+
+// Pixels of camera 0 at least kBrightGrey in the box around the mouth markers' projections and
+// farther than 6 px from every marker's projection (seen or not): bright blobs that are not
+// markers. Also the tallest run of them in one column.
+struct BrightInMouth {
+  int pixels = 0;
+  int tallest_px = 0;
+};
+BrightInMouth BrightNonMarkerPixelsInMouth(const FaceTakeRenderer::FrameTruth& truth,
+                                           const std::vector<PerformerMarker>& markers) {
+  const cv::Mat& image = truth.images[0];
+  const std::vector<Eigen::Vector2d>& centres = truth.centre_px[0];
+  Eigen::AlignedBox2d mouth;
+  for (size_t m = 0; m < markers.size(); ++m) {
+    if (markers[m].group == "mouth") mouth.extend(centres[m]);
+  }
+  BrightInMouth result;
+  const int x0 = std::max(0, static_cast<int>(mouth.min().x()) - 5);
+  const int x1 = std::min(image.cols - 1, static_cast<int>(mouth.max().x()) + 5);
+  const int y0 = std::max(0, static_cast<int>(mouth.min().y()) - 5);
+  const int y1 = std::min(image.rows - 1, static_cast<int>(mouth.max().y()) + 5);
+  for (int x = x0; x <= x1; ++x) {
+    int run = 0;
+    for (int y = y0; y <= y1; ++y) {
+      bool bright = image.at<uint8_t>(y, x) >= kBrightGrey;
+      for (const Eigen::Vector2d& centre : centres) {
+        if ((centre - Eigen::Vector2d(x, y)).norm() <= 6) bright = false;
+      }
+      run = bright ? run + 1 : 0;
+      result.pixels += bright;
+      result.tallest_px = std::max(result.tallest_px, run);
+    }
+  }
+  return result;
+}
+
+double MeanAround(const cv::Mat& image, const Eigen::Vector2d& centre_px, int half) {
+  const cv::Rect box(static_cast<int>(std::lround(centre_px.x())) - half,
+                     static_cast<int>(std::lround(centre_px.y())) - half, 2 * half + 1,
+                     2 * half + 1);
+  return cv::mean(image(box & cv::Rect(0, 0, image.cols, image.rows)))[0];
+}
+
+TEST(FaceTakeFaceHeadTest, StressPropsShowOnTheFaceHead) {
+  Scene scene;
+  FaceTakeRenderer renderer(scene.rig, scene.performer, scene.options);
+  const std::vector<PerformerMarker>& markers = scene.performer.markers();
+  const int mouth_open = scene.performer.ContractionIndex("mouth_open");
+  ASSERT_GE(mouth_open, 0);
+
+  // Closed mouth: no teeth; the lips' markers are the only bright blobs there.
+  const FaceTakeRenderer::FrameTruth closed = renderer.Render(kClosedFrame);
+  EXPECT_EQ(closed.contractions[mouth_open], 0);
+  EXPECT_EQ(BrightNonMarkerPixelsInMouth(closed, markers).pixels, 0);
+
+  // The occluder hides markers the truth says it hides: those seen just before that the truth
+  // says camera 0 no longer sees are dark (the occluder's albedo is 0.05; skin, markers and
+  // background stay above 40), but for one the head's turn may hide instead.
+  const FaceTakeRenderer::FrameTruth before = renderer.Render(kBeforeOcclusionFrame);
+  const FaceTakeRenderer::FrameTruth occluded = renderer.Render(kOccludedFrame);
+  int hidden = 0, dark_hidden = 0;
+  for (size_t m = 0; m < markers.size(); ++m) {
+    if (before.visible_fraction[0][m] < 0.9 || occluded.visible_fraction[0][m] != 0) continue;
+    ++hidden;
+    dark_hidden += MeanAround(occluded.images[0], occluded.centre_px[0][m], 1) < 30;
+  }
+  EXPECT_GE(dark_hidden, 3);
+  EXPECT_GE(dark_hidden, hidden - 1);
+  // And the markers the truth still sees are not dark.
+  for (size_t m = 0; m < markers.size(); ++m) {
+    if (occluded.visible_fraction[0][m] >= 0.9) {
+      EXPECT_GT(MeanAround(occluded.images[0], occluded.centre_px[0][m], 1), 40) << markers[m].name;
+    }
+  }
+
+  // Open mouth: bright teeth in the mouth, away from every marker, several pixels tall.
+  const FaceTakeRenderer::FrameTruth open = renderer.Render(kOpenFrame);
+  EXPECT_GT(open.contractions[mouth_open], 0.5);
+  const BrightInMouth teeth = BrightNonMarkerPixelsInMouth(open, markers);
+  EXPECT_GE(teeth.pixels, 100);
+  EXPECT_GE(teeth.tallest_px, 4);
+
+  // The black camera: black while the others see the face, and no marker seen by it.
+  const FaceTakeRenderer::FrameTruth dark = renderer.Render(kDarkFrame);
+  EXPECT_LT(cv::mean(dark.images[1])[0], 8);
+  EXPECT_GT(cv::mean(dark.images[0])[0], 30);
+  for (double fraction : dark.visible_fraction[1]) EXPECT_EQ(fraction, 0);
+
+  // events.csv's teeth spans (one per run of rendered frames): the open frame, not the closed one.
+  std::set<int> teeth_frames;
+  for (const PerformanceEvent& event : renderer.Events()) {
+    if (event.event == "teeth") teeth_frames.insert(event.frame);
+  }
+  EXPECT_TRUE(teeth_frames.count(kOpenFrame));
+  EXPECT_FALSE(teeth_frames.count(kClosedFrame));
+}
+
+}  // namespace
+}  // namespace facecap
