@@ -40,10 +40,14 @@ Eigen::Vector3d WatersDisplacement(const LinearMuscle& muscle, const Eigen::Vect
 double JawWeight(const Jaw& jaw, const Eigen::Vector3d& p) {
   const double below_lip = jaw.lip_line_y_mm - p.y();
   const double lateral = std::abs(p.x());
-  const double inner_edge = jaw.mouth_half_width_mm - 4.0;
+  // The band starts widening 12 mm inside the corners and reaches its full width 18 mm beyond
+  // them: the lower lip's margin then tapers toward the corners it shares with the upper lip, so
+  // that no triangle beside a corner turns over when the jaw drops the lower lip (a narrower
+  // taper folded them over once the mouth slit lay on the lip line).
+  const double inner_edge = jaw.mouth_half_width_mm - 12.0;
   const double half_band =
       jaw.inner_blend_mm + (jaw.outer_blend_mm - jaw.inner_blend_mm) *
-                               SmoothStep(inner_edge, inner_edge + 25.0, lateral);
+                               SmoothStep(inner_edge, inner_edge + 30.0, lateral);
   return SmoothStep(-half_band, half_band, below_lip) *
          SmoothStep(jaw.back_fade_start_mm, jaw.back_fade_end_mm, p.z());
 }
