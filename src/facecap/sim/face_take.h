@@ -12,7 +12,7 @@
 //   head_pose.csv   frame,time_s,rx,ry,rz,tx_mm,ty_mm,tz_mm      (rig_from_face)
 //   muscles.csv     frame,time_s,<muscle names...>,mouth_open,eyelid_left,eyelid_right
 //   eyes.csv        frame,time_s,left_status,right_status,left_ratio,right_ratio
-//   events.csv      frame,event,detail
+//   events.csv      frame,event,detail (stress: "teeth" for each run of frames camera 0 sees them)
 //   rig.yaml        the rig rendered
 //
 // Image formation per frame and camera: `passes` passes spread over the exposure with sub-pixel
