@@ -35,9 +35,10 @@ struct Scene {
   }
 };
 
-// Pixels of camera 0 at least kBrightGrey in the box around the mouth markers' projections and
-// farther than 6 px from every marker's projection (seen or not): bright blobs that are not
-// markers. Also the tallest run of them in one column.
+// Pixels of camera 0 at least kBrightGrey inside the mouth (the box spanned by the lip markers'
+// projections, between the corners and between the upper and lower lip) and farther than 6 px
+// from every marker's projection (seen or not): bright blobs that are not markers. Also the
+// tallest run of them in one column.
 struct BrightInMouth {
   int pixels = 0;
   int tallest_px = 0;
@@ -51,10 +52,10 @@ BrightInMouth BrightNonMarkerPixelsInMouth(const FaceTakeRenderer::FrameTruth& t
     if (markers[m].group == "mouth") mouth.extend(centres[m]);
   }
   BrightInMouth result;
-  const int x0 = std::max(0, static_cast<int>(mouth.min().x()) - 5);
-  const int x1 = std::min(image.cols - 1, static_cast<int>(mouth.max().x()) + 5);
-  const int y0 = std::max(0, static_cast<int>(mouth.min().y()) - 5);
-  const int y1 = std::min(image.rows - 1, static_cast<int>(mouth.max().y()) + 5);
+  const int x0 = std::max(0, static_cast<int>(mouth.min().x()));
+  const int x1 = std::min(image.cols - 1, static_cast<int>(mouth.max().x()));
+  const int y0 = std::max(0, static_cast<int>(mouth.min().y()));
+  const int y1 = std::min(image.rows - 1, static_cast<int>(mouth.max().y()));
   for (int x = x0; x <= x1; ++x) {
     int run = 0;
     for (int y = y0; y <= y1; ++y) {
@@ -109,11 +110,12 @@ TEST(FaceTakeFaceHeadTest, StressPropsShowOnTheFaceHead) {
     }
   }
 
-  // Open mouth: bright teeth in the mouth, away from every marker, several pixels tall.
+  // Open mouth: bright teeth in the mouth, away from every marker, several pixels tall (some 240
+  // px; the lit inside of the lips alone gives some 75).
   const FaceTakeRenderer::FrameTruth open = renderer.Render(kOpenFrame);
   EXPECT_GT(open.contractions[mouth_open], 0.5);
   const BrightInMouth teeth = BrightNonMarkerPixelsInMouth(open, markers);
-  EXPECT_GE(teeth.pixels, 100);
+  EXPECT_GE(teeth.pixels, 150);
   EXPECT_GE(teeth.tallest_px, 4);
 
   // The black camera: black while the others see the face, and no marker seen by it.
