@@ -49,7 +49,8 @@ struct Scene {
     }
     for (size_t m = 0; m < shape.marker_positions.size(); ++m) {
       discs.push_back({(rotation * shape.marker_positions[m] + translation).cast<float>(),
-                       static_cast<float>(performer.markers()[m].diameter_mm / 2), 1.0f});
+                       static_cast<float>(performer.markers()[m].diameter_mm / 2),
+                       (rotation * shape.marker_normals[m]).cast<float>(), 1.0f});
     }
     AssignDiscsToTriangles(discs, 2.0f, mesh);
   }

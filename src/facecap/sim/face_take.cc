@@ -20,7 +20,9 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr float kSkinAlbedo = 0.55f;
-constexpr float kMarkerAlbedo = 1.0f;
+// Retro-reflective markers lit by a ring light at each lens, as optical capture rigs use them
+// (see RenderDisc::retro_dn): well above the brightest lit skin (white_dn x 0.55 ~ 130 DN).
+constexpr float kMarkerRetroDn = 200.0f;
 constexpr float kHairAlbedo = 0.12f;
 constexpr float kTeethAlbedo = 0.95f;
 constexpr float kCavityAlbedo = 0.04f;
@@ -185,8 +187,9 @@ FaceTakeRenderer::FaceTakeRenderer(const Rig& rig, const Performer& performer,
   s.discs.resize(markers.size());
   for (size_t m = 0; m < markers.size(); ++m) {
     s.discs[m].radius_mm = static_cast<float>(markers[m].diameter_mm / 2);
-    s.discs[m].albedo = kMarkerAlbedo;
+    s.discs[m].retro_dn = kMarkerRetroDn;
     s.discs[m].centre_in_rig = ToFloat(s.neutral.marker_positions[m]);
+    s.discs[m].normal_in_rig = ToFloat(s.neutral.marker_normals[m]);
   }
   {
     RenderMesh neutral_mesh = face;
@@ -313,6 +316,10 @@ FaceTakeRenderer::FrameTruth FaceTakeRenderer::Render(int frame) {
           ToFloat(current.marker_positions[m]) +
           alpha * (ToFloat(other.marker_positions[m]) - ToFloat(current.marker_positions[m]));
       s.discs[m].centre_in_rig = rotation * p + translation;
+      const Eigen::Vector3f n =
+          ToFloat(current.marker_normals[m]) +
+          alpha * (ToFloat(other.marker_normals[m]) - ToFloat(current.marker_normals[m]));
+      s.discs[m].normal_in_rig = (rotation * n).normalized();
     }
     Eigen::Vector3f jaw_drop = Eigen::Vector3f::Zero();
     for (int m : s.lower_lip_markers) {
@@ -357,6 +364,7 @@ FaceTakeRenderer::FrameTruth FaceTakeRenderer::Render(int frame) {
   const int cameras = s.rig.size();
   truth.visible_fraction.assign(cameras, std::vector<double>(s.discs.size(), 0.0));
   truth.centre_px.assign(cameras, std::vector<Eigen::Vector2d>(s.discs.size()));
+  truth.view_angle_deg.assign(cameras, std::vector<double>(s.discs.size(), 90.0));
   std::vector<bool> dark(cameras, false);
   for (int c = 0; c < cameras; ++c) {
     dark[c] = s.dark_start >= 0 && c == s.dark_camera && frame >= s.dark_start &&
@@ -367,9 +375,14 @@ FaceTakeRenderer::FrameTruth FaceTakeRenderer::Render(int frame) {
   for (int k = 0; k < passes; ++k) {
     const int p = (k + passes / 2) % passes;  // The middle pass first.
     const double delta = ((p + 0.5) / passes - 0.5) * s.options.exposure_s;
+    // Sub-pixel jitter in antithetic pairs (+j, -j) after the unjittered middle pass: the passes'
+    // mean offset is exactly zero, so anti-aliasing does not shift the image against the truth
+    // projections (Halton points alone average to a bias of a tenth of a pixel in 3 passes).
+    const int pair = (k + 1) / 2;
+    const float side = k % 2 == 1 ? 0.5f : -0.5f;
     const Eigen::Vector2f jitter =
         k == 0 ? Eigen::Vector2f::Zero()
-               : Eigen::Vector2f(RadicalInverse(k, 2) - 0.5f, RadicalInverse(k, 3) - 0.5f);
+               : Eigen::Vector2f(side * RadicalInverse(pair, 2), side * RadicalInverse(pair, 3));
     set_scene(delta);
     for (int c = 0; c < cameras; ++c) {
       if (!dark[c]) {
@@ -382,6 +395,7 @@ FaceTakeRenderer::FrameTruth FaceTakeRenderer::Render(int frame) {
                                   truth.marker_normals_in_rig[m], s.discs[m].radius_mm);
         truth.visible_fraction[c][m] = dark[c] ? 0.0 : visibility.visible_fraction;
         truth.centre_px[c][m] = visibility.centre_px;
+        truth.view_angle_deg[c][m] = visibility.view_angle_deg;
       }
     }
   }
@@ -412,8 +426,9 @@ void WriteFaceTake(const Rig& rig, const Performer& performer, const FaceTakeOpt
   const fs::path truth_dir = out / "truth";
   CsvWriter markers_csv(truth_dir / "markers.csv",
                         {"frame", "time_s", "marker", "x_mm", "y_mm", "z_mm"});
-  CsvWriter visibility_csv(truth_dir / "visibility.csv", {"frame", "camera", "marker", "visible",
-                                                          "visible_fraction", "u_px", "v_px"});
+  CsvWriter visibility_csv(truth_dir / "visibility.csv",
+                           {"frame", "camera", "marker", "visible", "visible_fraction", "u_px",
+                            "v_px", "view_angle_deg"});
   CsvWriter head_csv(truth_dir / "head_pose.csv",
                      {"frame", "time_s", "rx", "ry", "rz", "tx_mm", "ty_mm", "tz_mm"});
   std::vector<std::string> muscle_header = {"frame", "time_s"};
@@ -443,8 +458,11 @@ void WriteFaceTake(const Rig& rig, const Performer& performer, const FaceTakeOpt
     for (int c = 0; c < rig.size(); ++c) {
       for (size_t m = 0; m < markers.size(); ++m) {
         const double fraction = truth.visible_fraction[c][m];
-        visibility_csv.AddRow({frame, c, markers[m].name, fraction >= 0.5, fraction,
-                               truth.centre_px[c][m].x(), truth.centre_px[c][m].y()});
+        const DiscVisibility seen{fraction, truth.centre_px[c][m], true,
+                                  truth.view_angle_deg[c][m]};
+        visibility_csv.AddRow({frame, c, markers[m].name, seen.visible(), fraction,
+                               truth.centre_px[c][m].x(), truth.centre_px[c][m].y(),
+                               truth.view_angle_deg[c][m]});
       }
     }
     const Eigen::Vector3d rotation = truth.rig_from_face.RotationVector();

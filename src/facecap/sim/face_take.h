@@ -6,9 +6,10 @@
 //
 //   rig.yaml, layout.yaml, cam0.mkv ... (or cam0/000000.png ...), and truth/:
 //   markers.csv     frame,time_s,marker,x_mm,y_mm,z_mm          (rig frame, every marker)
-//   visibility.csv  frame,camera,marker,visible,visible_fraction,u_px,v_px
-//                   (fraction = share of the disc's area seen; visible = at least half;
-//                    u, v = projected centre with distortion)
+//   visibility.csv  frame,camera,marker,visible,visible_fraction,u_px,v_px,view_angle_deg
+//                   (fraction = share of the disc's area seen; visible = at least half, seen
+//                    at most 70 deg from face on (marker_visibility.h); u, v = projected centre
+//                    with distortion; angle between the disc's normal and the line of sight)
 //   head_pose.csv   frame,time_s,rx,ry,rz,tx_mm,ty_mm,tz_mm      (rig_from_face)
 //   muscles.csv     frame,time_s,<muscle names...>,mouth_open,eyelid_left,eyelid_right
 //   eyes.csv        frame,time_s,left_status,right_status,left_ratio,right_ratio
@@ -75,6 +76,8 @@ class FaceTakeRenderer {
     // visibility[camera][marker]
     std::vector<std::vector<double>> visible_fraction;
     std::vector<std::vector<Eigen::Vector2d>> centre_px;
+    // Per camera and marker: the angle between the disc's normal and the line of sight, degrees.
+    std::vector<std::vector<double>> view_angle_deg;
     std::vector<cv::Mat> images;  // CV_8UC1 per camera.
   };
   // Frames must be rendered in increasing order (deformations are cached between frames).

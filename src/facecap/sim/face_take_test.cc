@@ -118,7 +118,8 @@ TEST(FaceTakeTest, TruthProjectionsLandOnBrightBlobs) {
         const auto [centre, ring] =
             CentreAndRing(images[camera], u, v, 1.8 * radius_px + 1, 2.6 * radius_px + 2);
         // A clear margin: 8 DN is eight times the noise of a 3x3 mean in the stress preset, and
-        // markers (albedo 1) reflect 1.8 times what the skin around them does.
+        // the retro-reflective markers return 200 DN whatever the light, 15% above even skin
+        // under the stress preset's specular highlight (~170 DN).
         // The sphere head's surface normal points away from its centre (the face frame's
         // origin, head_pose's translation); markers seen within 60 degrees of it are checked.
         const Eigen::Vector3d head_centre(head_pose.Number(frame, 5), head_pose.Number(frame, 6),
@@ -126,7 +127,7 @@ TEST(FaceTakeTest, TruthProjectionsLandOnBrightBlobs) {
         const double facing =
             (point - head_centre).normalized().dot((cam.CenterInRig() - point).normalized());
         if (fraction >= 0.9 && facing >= 0.5) {
-          EXPECT_GT(centre - ring, std::max(8.0, 0.2 * ring))
+          EXPECT_GT(centre - ring, std::max(8.0, 0.15 * ring))
               << "frame " << frame << " camera " << camera << " marker "
               << performer.markers()[m].name;
           ++visible_checked;

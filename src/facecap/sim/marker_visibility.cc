@@ -27,6 +27,9 @@ DiscVisibility MeasureDiscVisibility(const Rasterizer& rasterizer,
   const Eigen::Vector3d e1 = normal.cross(helper).normalized();
   const Eigen::Vector3d e2 = normal.cross(e1);
   const Eigen::Vector3d camera_centre = camera.CenterInRig();
+  result.view_angle_deg =
+      std::acos(std::clamp(normal.dot((camera_centre - centre_in_rig).normalized()), -1.0, 1.0)) *
+      180 / std::numbers::pi;
   int seen = 0;
   for (int ring = 0; ring < kRings; ++ring) {
     // Ring radii at the middle of equal-area annuli: every sample stands for the same area.

@@ -201,26 +201,33 @@ void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& 
       const float z = 1.0f / inverse_depth;
       float radiance = (wa * ra + wb * rb + wc * rc) * z;
       if (disc_count > 0) {
-        // The surface point under this sample, perspective-correct, tested against each disc.
+        // The surface point under this sample, perspective-correct: the line of sight through
+        // it meets each disc's plane at t x point.
         const Eigen::Vector3f point = (wa * ia) * z * a.point_in_cam +
                                       (wb * ib) * z * b.point_in_cam +
                                       (wc * ic) * z * c.point_in_cam;
         for (int k = 0; k < disc_count; ++k) {
           const int d = discs[k];
-          // Most fragments of a triangle near a disc lie outside it: compare squares first.
+          const Eigen::Vector3f& normal = disc_normals_in_cam_[d];
+          const float facing = point.dot(normal);
+          if (facing >= 0) continue;  // Seen from behind, or edge on.
+          const float t = discs_in_cam_[d].dot(normal) / facing;
+          if (t <= 0 || (t - 1) * point.z() > kDiscSinkMm) continue;
+          const Eigen::Vector3f on_plane = t * point;
           const float reach = disc_radius_[d] + 0.5f * disc_edge_mm_;
-          const float distance2 = (point - discs_in_cam_[d]).squaredNorm();
+          const float distance2 = (on_plane - discs_in_cam_[d]).squaredNorm();
           if (distance2 >= reach * reach) continue;
-          const float distance = std::sqrt(distance2);
-          const float coverage =
-              std::clamp((disc_radius_[d] - distance) / disc_edge_mm_ + 0.5f, 0.0f, 1.0f);
-          if (coverage > 0) {
+          const float coverage = std::clamp(
+              (disc_radius_[d] - std::sqrt(distance2)) / disc_edge_mm_ + 0.5f, 0.0f, 1.0f);
+          float disc_radiance = disc_radiance_dn_[d];
+          if (disc_radiance < 0) {  // Matte: the skin's light and highlight, on its albedo.
             const float light =
                 ((wa * ia) * a.light + (wb * ib) * b.light + (wc * ic) * c.light) * z;
             const float specular =
                 ((wa * ia) * a.specular + (wb * ib) * b.specular + (wc * ic) * c.specular) * z;
-            radiance += coverage * (light * disc_albedo_[d] + specular - radiance);
+            disc_radiance = light * disc_albedo_[d] + specular;
           }
+          radiance += coverage * (disc_radiance - radiance);
         }
       }
       pass_row[x] = radiance;
@@ -266,10 +273,20 @@ void Rasterizer::DrawPass(const std::vector<const RenderMesh*>& meshes,
   discs_in_cam_.resize(discs.size());
   disc_radius_.resize(discs.size());
   disc_albedo_.resize(discs.size());
+  disc_normals_in_cam_.resize(discs.size());
+  disc_radiance_dn_.resize(discs.size());
   for (size_t d = 0; d < discs.size(); ++d) {
-    discs_in_cam_[d] = cam_from_rig_rotation_ * discs[d].centre_in_rig + cam_from_rig_translation_;
-    disc_radius_[d] = discs[d].radius_mm;
-    disc_albedo_[d] = discs[d].albedo;
+    const RenderDisc& disc = discs[d];
+    discs_in_cam_[d] = cam_from_rig_rotation_ * disc.centre_in_rig + cam_from_rig_translation_;
+    disc_normals_in_cam_[d] = cam_from_rig_rotation_ * disc.normal_in_rig;
+    disc_radius_[d] = disc.radius_mm;
+    disc_albedo_[d] = disc.albedo;
+    // A retro-reflective disc is flat: one radiance for all of it, from the angle at its centre
+    // (flat up to 60 deg from the normal, cos 60 = 0.5, then linear in the cosine to 0 at 90).
+    // -1: matte, shaded per fragment.
+    const float cosine = -disc_normals_in_cam_[d].dot(discs_in_cam_[d].normalized());
+    disc_radiance_dn_[d] =
+        disc.retro_dn > 0 ? disc.retro_dn * std::clamp(cosine / 0.5f, 0.0f, 1.0f) : -1.0f;
   }
   min_x_ = width_;
   min_y_ = height_;

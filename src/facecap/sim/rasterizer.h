@@ -22,11 +22,25 @@
 
 namespace facecap {
 
-// A disc on a surface: a marker. It colours the surface points within radius_mm of its centre.
+// A marker: a flat disc of radius_mm at centre_in_rig, in the plane through it with normal
+// normal_in_rig (unit, out of the skin), as a sticker lies on the skin and as the truth
+// (marker_visibility.h) samples it. It shows on the surface fragments of the triangles it is
+// assigned to (AssignDiscsToTriangles) where the pixel's line of sight meets the disc's plane
+// within the radius, not behind that fragment by more than kDiscSinkMm; so its image is the
+// projection of the flat disc, and its centroid that of the centre, also on the ridge of the nose
+// (a disc draped over a ridge would show its near flank and hide the far one, shifting its image
+// by up to a pixel from the projected centre).
 struct RenderDisc {
   Eigen::Vector3f centre_in_rig;
   float radius_mm = 3;
-  float albedo = 1.0f;
+  Eigen::Vector3f normal_in_rig = Eigen::Vector3f::UnitZ();
+  float albedo = 1.0f;  // A matte disc, lit like the skin around it (retro_dn = 0).
+  // A retro-reflective disc, the usual optical-capture marker: it sends the light of a ring light
+  // at the lens back to that camera, with this radiance, the same over the whole disc up to 60 deg
+  // between its normal and the line of sight and falling to 0 at 90 deg. The scene light does not
+  // reach the image, as with real retro-reflective sheeting, whose return dwarfs the diffuse
+  // light. 0: a matte disc.
+  float retro_dn = 0;
 };
 
 struct RenderMesh {
@@ -60,6 +74,10 @@ struct RenderLighting {
 class Rasterizer {
  public:
   static constexpr float kMaxEdgePx = 24;
+  // How far a disc's plane may lie behind the skin drawn at a pixel and still show there: skin
+  // that bulges over a flat sticker in a hollow (an eye's corner) by less than this is taken to
+  // be pressed under it.
+  static constexpr float kDiscSinkMm = 1.0f;
 
   explicit Rasterizer(const Camera& camera);
 
@@ -86,7 +104,7 @@ class Rasterizer {
     Eigen::Vector3f normal_in_cam;
     float radiance = 0;  // Shaded skin radiance, DN.
     float light = 0;     // Light arriving (DN for albedo 1): shades the discs.
-    float specular = 0;  // Specular radiance, DN (also on the discs).
+    float specular = 0;  // Specular radiance, DN (also on the matte discs).
     float x = 0, y = 0, inverse_depth = 0;
     bool in_front = false;
   };
@@ -111,7 +129,8 @@ class Rasterizer {
   cv::Mat accumulated_;
   std::vector<Vertex> vertices_;  // Projected vertices of the mesh being drawn.
   std::vector<Eigen::Vector3f> discs_in_cam_;
-  std::vector<float> disc_radius_, disc_albedo_;
+  std::vector<Eigen::Vector3f> disc_normals_in_cam_;
+  std::vector<float> disc_radius_, disc_albedo_, disc_radiance_dn_;
   float disc_edge_mm_ = 0.25f;
   // Background the pass buffer was last filled with outside the drawn region.
   float filled_background_top_ = -1, filled_background_bottom_ = -1;

@@ -99,7 +99,9 @@ TEST(RasterizerTest, SlantedDiscIsAnEllipseCentredOnItsProjection) {
   const RenderMesh plane = MakeRectangleMesh(centre, 30 * u, {0, -30, 0}, 6, 0.1f);
   RenderMesh with_disc = plane;
   const Eigen::Vector3f disc_centre = centre + 5 * u;
-  const std::vector<RenderDisc> discs = {{disc_centre, 3.0f, 1.0f}};
+  // The plane's normal, towards the camera.
+  const Eigen::Vector3f disc_normal = u.cross(Eigen::Vector3f(0, -1, 0)).normalized();
+  const std::vector<RenderDisc> discs = {{disc_centre, 3.0f, disc_normal, 1.0f}};
   AssignDiscsToTriangles(discs, 0.5f, with_disc);
   const cv::Mat image = RenderSupersampled(rasterizer, {&with_disc}, discs, 8);
   const cv::Mat plain = RenderSupersampled(rasterizer, {&plane}, {}, 8);
