@@ -109,7 +109,8 @@ struct DetectCommandOptions {
   int frames = 0;  // 0: all.
   std::string polarity = "bright";
   std::string threshold_mode = "fixed";
-  bool no_close = false;
+  bool close = false;
+  bool either_side = false;
   std::string config;
   MarkerDetectorOptions detector;
 };
@@ -121,7 +122,8 @@ void RunDetect(DetectCommandOptions& options) {
   detector_options.threshold_mode = options.threshold_mode == "automatic"
                                         ? GradientThresholdMode::kAutomatic
                                         : GradientThresholdMode::kFixed;
-  detector_options.close_gaps = !options.no_close;
+  detector_options.close_gaps = options.close;
+  detector_options.marker_side_edges = !options.either_side;
   detector_options.Check();
   MarkerDetector detector(detector_options);
 
@@ -217,12 +219,30 @@ void AddDetectCommand(CLI::App& app) {
       ->add_option("--automatic-factor", d.automatic_factor,
                    "automatic threshold = factor x median gradient magnitude")
       ->capture_default_str();
-  detect->add_flag("--no-close", options->no_close, "no 3x3 closing (gap filling) of the edges");
+  detect->add_flag("--close", options->close,
+                   "3x3 closing (gap filling) of the edges before the fill: for large ring-like "
+                   "markers whose edge breaks; on a face it joins markers to lips and eyelids");
+  detect->add_flag("--either-side", options->either_side,
+                   "keep edge pixels on both sides of an edge (the paper's plain threshold) "
+                   "instead of the marker's side only");
+  detect
+      ->add_option("--side-margin", d.marker_side_margin,
+                   "marker-side edges: brighter (dark markers: darker) than the 3x3 mean by "
+                   "more than this many grey levels")
+      ->capture_default_str();
   detect->add_option("--min-area", d.min_area_px, "smallest region, pixels")->capture_default_str();
   detect->add_option("--max-area", d.max_area_px, "largest region, pixels")->capture_default_str();
   detect->add_option("--grow", d.centroid_grow_px, "centroid region grown by this many pixels")
       ->capture_default_str();
   detect->add_option("--ring", d.background_ring_px, "width of the background ring, pixels")
+      ->capture_default_str();
+  detect
+      ->add_option("--weight-floor", d.weight_floor,
+                   "centroid weights start at this share of the region's peak contrast")
+      ->capture_default_str();
+  detect
+      ->add_option("--weight-saturation", d.weight_saturation,
+                   "centroid weights stop growing at this share of the peak contrast")
       ->capture_default_str();
   detect
       ->add_option("--min-contrast", d.min_contrast,

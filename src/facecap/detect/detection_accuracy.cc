@@ -62,6 +62,9 @@ void DetectionAccuracyEvaluator::AddImage(const std::vector<TruthProjection>& tr
     if (truth_taken[pair.truth] || detection_taken[pair.detection]) continue;
     truth_taken[pair.truth] = detection_taken[pair.detection] = 1;
     ++matched;
+    // Centroid errors of the markers the truth calls visible only: a disc seen nearly edge on
+    // may be matched (it is no false detection) but is not a disc to measure.
+    if (!truth[pair.truth].visible) continue;
     const double error = std::sqrt(pair.distance2);
     if (truth[pair.truth].visible_fraction >= options_.full_visible_fraction) {
       ++sums_.full_matched;

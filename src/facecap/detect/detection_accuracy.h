@@ -36,13 +36,13 @@ struct DetectionAccuracyOptions {
 
 struct DetectionAccuracy {
   int images = 0;
-  int visible = 0;         // Truth projections flagged visible.
-  int visible_found = 0;   // ... of them matched by a detection.
-  double recall = 0;       // visible_found / visible (1 when there are none).
-  int full_matched = 0;    // Matched markers with visible_fraction >= full_visible_fraction.
+  int visible = 0;        // Truth projections flagged visible.
+  int visible_found = 0;  // ... of them matched by a detection.
+  double recall = 0;      // visible_found / visible (1 when there are none).
+  int full_matched = 0;   // Matched visible markers with visible_fraction >= full_visible_fraction.
   double full_rms_px = 0;  // RMS of |detection - truth| over them.
   double full_max_px = 0;
-  int partial_matched = 0;  // Matched markers seen less than that (but not hidden).
+  int partial_matched = 0;  // Matched visible markers seen less than that.
   double partial_rms_px = 0;
   double partial_max_px = 0;
   int detections = 0;

@@ -32,6 +32,12 @@ struct Run {
   int32_t x1;
 };
 
+// A pixel of the background ring around a measured region: offsets from the region's box centre.
+struct RingPixel {
+  int u = 0, v = 0;
+  int value = 0;
+};
+
 // A labelled region of the filled mask.
 struct Component {
   int area = 0;
@@ -151,6 +157,10 @@ void MarkerDetectorOptions::Check() const {
     throw fail("centroid_grow_px", "must be in [0, 8]");
   if (background_ring_px < 1 || background_ring_px > 8)
     throw fail("background_ring_px", "must be in [1, 8]");
+  if (!(weight_floor >= 0 && weight_floor < weight_saturation && weight_saturation <= 1))
+    throw fail("weight_floor", "need 0 <= weight_floor < weight_saturation <= 1");
+  if (!(marker_side_margin >= 0 && marker_side_margin <= 255))
+    throw fail("marker_side_margin", "must be in [0, 255]");
   if (!std::isfinite(min_contrast)) throw fail("min_contrast", "must be finite");
   if (min_centre_grey < 0 || min_centre_grey > 255)
     throw fail("min_centre_grey", "must be in [0, 255]");
@@ -170,6 +180,7 @@ struct MarkerDetector::Scratch {
   int stride = 0;
   std::vector<int16_t> smooth, diff;  // One row of the separable Sobel.
   std::vector<uint16_t> magnitude;    // One row of |gx| + |gy|.
+  std::vector<int16_t> side;          // One row of 16 I - (3x3 binomial sum of I), see below.
   std::vector<uint8_t> edge_bytes;    // One row of edge decisions, a byte each.
   std::vector<uint64_t> or_row;
   std::vector<uint32_t> histogram;
@@ -183,6 +194,8 @@ struct MarkerDetector::Scratch {
   std::vector<Component> components;
 
   // Bit masks over a measured region's patch (MeasureComponent).
+  std::vector<RingPixel> ring_pixels;
+  std::vector<double> residuals;
   std::vector<uint64_t> mask_self, mask_other, mask_grown, mask_outer, mask_near_other, mask_tmp;
 };
 
@@ -207,7 +220,12 @@ int SobelMagnitudeRow(const cv::Mat& grey, int y, int xa, int xb, MarkerDetector
     diff[i] = static_cast<int16_t>(r2[i] - r0[i]);
   }
   uint16_t* magnitude = s.magnitude.data();
+  int16_t* side = s.side.data();
   for (int i = 0; i < n; ++i) {
+    // Which side of an edge the pixel lies on: its grey minus the binomial-weighted mean of its
+    // 3x3 neighbourhood (a negative Laplacian), x16. Positive on the bright side.
+    side[i] =
+        static_cast<int16_t>(16 * r1[i + 1] - (smooth[i] + 2 * smooth[i + 1] + smooth[i + 2]));
     const int16_t gx = static_cast<int16_t>(smooth[i + 2] - smooth[i]);
     const int16_t gy = static_cast<int16_t>(diff[i] + 2 * diff[i + 1] + diff[i + 2]);
     const int16_t ax = gx < 0 ? static_cast<int16_t>(-gx) : gx;
@@ -217,9 +235,19 @@ int SobelMagnitudeRow(const cv::Mat& grey, int y, int xa, int xb, MarkerDetector
   return n;
 }
 
-void ThresholdRow(const uint16_t* magnitude, int n, int threshold, uint8_t* out) {
+// Edge decisions of a row: the magnitude at least `threshold` and, when `side_sign` is +1 (bright
+// markers) or -1 (dark), the pixel on the marker's side of the edge by more than `side_margin`
+// (in the x16 units of Scratch::side); 0: either side.
+void ThresholdRow(const uint16_t* magnitude, const int16_t* side, int n, int threshold,
+                  int side_sign, int side_margin, uint8_t* out) {
   const uint16_t t = static_cast<uint16_t>(threshold);
-  for (int i = 0; i < n; ++i) out[i] = magnitude[i] >= t ? 1 : 0;
+  if (side_sign == 0) {
+    for (int i = 0; i < n; ++i) out[i] = magnitude[i] >= t ? 1 : 0;
+  } else if (side_sign > 0) {
+    for (int i = 0; i < n; ++i) out[i] = (magnitude[i] >= t) & (side[i] > side_margin) ? 1 : 0;
+  } else {
+    for (int i = 0; i < n; ++i) out[i] = (magnitude[i] >= t) & (side[i] < -side_margin) ? 1 : 0;
+  }
 }
 
 void EnsureRowBuffers(MarkerDetector::Scratch& s, int width) {
@@ -227,6 +255,7 @@ void EnsureRowBuffers(MarkerDetector::Scratch& s, int width) {
     s.smooth.resize(width + 48);
     s.diff.resize(width + 48);
     s.magnitude.resize(width + 48);
+    s.side.resize(width + 48);
     s.edge_bytes.resize(width + 48);
   }
   if (static_cast<int>(s.or_row.size()) < RowWords(width)) s.or_row.resize(RowWords(width));
@@ -265,7 +294,7 @@ int AutomaticThreshold(const cv::Mat& grey, const std::vector<PixelRect>& rects,
 // pixels outside the image take no part in the closing (ignored by the dilation and by the
 // erosion). One pass per row fuses the Sobel, the threshold and the packing into bits.
 void ClosedEdgeMask(const cv::Mat& grey, const PixelRect& rect, int threshold, bool close_gaps,
-                    MarkerDetector::Scratch& s) {
+                    int side_sign, int side_margin, MarkerDetector::Scratch& s) {
   const int width = grey.cols, height = grey.rows;
   const int w = rect.width(), h = rect.height();
   const int margin = close_gaps ? 2 : 0;
@@ -283,7 +312,8 @@ void ClosedEdgeMask(const cv::Mat& grey, const PixelRect& rect, int threshold, b
     std::memset(bytes, 0, ew + 8);
     for (int y = std::max(ey0, 1); y < std::min(ey0 + eh, height - 1); ++y) {
       const int computed = SobelMagnitudeRow(grey, y, xa, xb, s);
-      ThresholdRow(s.magnitude.data(), computed, threshold, bytes + (xa - ex0));
+      ThresholdRow(s.magnitude.data(), s.side.data(), computed, threshold, side_sign, side_margin,
+                   bytes + (xa - ex0));
       std::memset(bytes + (xb - ex0), 0, computed - (xb - xa));
       PackRow(bytes, ew, edge_rows.data() + static_cast<size_t>(y - ey0) * stride, stride);
     }
@@ -540,6 +570,43 @@ bool MeasurableWithin(const Component& component, const PixelRect& rect, int ima
          (b.y1 + margin <= rect.y1 || rect.y1 == image_height);
 }
 
+// A background plane a + b u + c v.
+struct Plane {
+  double a = 0, b = 0, c = 0;
+  double At(double u, double v) const { return a + b * u + c * v; }
+};
+
+// Least-squares plane through the ring pixels that `use` accepts; the constant mean where they
+// are too few or too one-sided for a plane.
+template <typename Use>
+Plane FitPlane(const std::vector<RingPixel>& ring_pixels, Use use) {
+  double n = 0, su = 0, sv = 0, suu = 0, suv = 0, svv = 0, si = 0, sui = 0, svi = 0;
+  for (const RingPixel& p : ring_pixels) {
+    if (!use(p)) continue;
+    n += 1;
+    su += p.u;
+    sv += p.v;
+    suu += p.u * p.u;
+    suv += p.u * p.v;
+    svv += p.v * p.v;
+    si += p.value;
+    sui += p.u * p.value;
+    svi += p.v * p.value;
+  }
+  if (n < 1) return {};
+  // Normal equations [n su sv; su suu suv; sv suv svv] [a b c]^T = [si sui svi]^T by Cramer's
+  // rule.
+  const double det =
+      n * (suu * svv - suv * suv) - su * (su * svv - suv * sv) + sv * (su * suv - suu * sv);
+  if (n < 6 || std::abs(det) <= 1e-6 * n * n * n) return {si / n, 0, 0};
+  return {
+      (si * (suu * svv - suv * suv) - su * (sui * svv - suv * svi) + sv * (sui * suv - suu * svi)) /
+          det,
+      (n * (sui * svv - suv * svi) - si * (su * svv - suv * sv) + sv * (su * svi - sui * sv)) / det,
+      (n * (suu * svi - sui * suv) - su * (su * svi - sui * sv) + si * (su * suv - suu * sv)) /
+          det};
+}
+
 double Bilinear(const cv::Mat& grey, double x, double y) {
   const double cx = std::clamp(x, 0.0, grey.cols - 1.0), cy = std::clamp(y, 0.0, grey.rows - 1.0);
   const int x0 = std::min(static_cast<int>(cx), grey.cols - 2 < 0 ? 0 : grey.cols - 2);
@@ -634,65 +701,67 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
   const int ox = (component.bbox.x0 + component.bbox.x1 - 1) / 2;
   const int oy = (component.bbox.y0 + component.bbox.y1 - 1) / 2;
 
-  // Background plane a + b u + c v, least squares over the ring: the pixels of the outer growth
-  // beyond the grown region, away from other edges. Exact integer sums.
-  int64_t in = 0, isu = 0, isv = 0, isuu = 0, isuv = 0, isvv = 0, isi = 0, isui = 0, isvi = 0;
+  // Background plane a + b u + c v over the ring: the pixels of the outer growth beyond the
+  // grown region, away from other edges. Least squares, then once more without the ring pixels
+  // that lie far from the first plane (a dark eye or mouth, or a neighbour's blur, in part of the
+  // ring would tilt the plane and shift the centroid towards it).
+  std::vector<RingPixel>& ring_pixels = s.ring_pixels;
+  ring_pixels.clear();
   for (int j = 0; j < ph; ++j) {
     const uint8_t* pixels = grey.ptr<uint8_t>(patch.y0 + j) + patch.x0;
     const size_t row = static_cast<size_t>(j) * ms;
-    const int64_t v = patch.y0 + j - oy;
-    int64_t row_n = 0, row_u = 0, row_uu = 0, row_i = 0, row_ui = 0;
+    const int v = patch.y0 + j - oy;
     for (int q = 0; q < ms - 1; ++q) {
       uint64_t bits = outer[row + q] & ~grown[row + q] & ~near_other[row + q];
       while (bits != 0) {
         const int i = q * 64 + std::countr_zero(bits);
         bits &= bits - 1;
-        const int64_t u = patch.x0 + i - ox, value = pixels[i];
-        row_n += 1;
-        row_u += u;
-        row_uu += u * u;
-        row_i += value;
-        row_ui += u * value;
+        ring_pixels.push_back({patch.x0 + i - ox, v, pixels[i]});
       }
     }
-    in += row_n;
-    isu += row_u;
-    isv += v * row_n;
-    isuu += row_uu;
-    isuv += v * row_u;
-    isvv += v * v * row_n;
-    isi += row_i;
-    isui += row_ui;
-    isvi += v * row_i;
   }
-  if (in < 1) return false;
-  const double n = static_cast<double>(in), su = static_cast<double>(isu),
-               sv = static_cast<double>(isv), suu = static_cast<double>(isuu),
-               suv = static_cast<double>(isuv), svv = static_cast<double>(isvv),
-               si = static_cast<double>(isi), sui = static_cast<double>(isui),
-               svi = static_cast<double>(isvi);
-  double plane_a = si / n, plane_b = 0, plane_c = 0;
-  // Normal equations [n su sv; su suu suv; sv suv svv] [a b c]^T = [si sui svi]^T by Cramer's
-  // rule; a ring too small or too one-sided for a plane keeps the constant mean.
-  const double det =
-      n * (suu * svv - suv * suv) - su * (su * svv - suv * sv) + sv * (su * suv - suu * sv);
-  if (n >= 6 && std::abs(det) > 1e-6 * n * n * n) {
-    plane_a = (si * (suu * svv - suv * suv) - su * (sui * svv - suv * svi) +
-               sv * (sui * suv - suu * svi)) /
-              det;
-    plane_b =
-        (n * (sui * svv - suv * svi) - si * (su * svv - suv * sv) + sv * (su * svi - sui * sv)) /
-        det;
-    plane_c =
-        (n * (suu * svi - sui * suv) - su * (su * svi - sui * sv) + si * (su * suv - suu * sv)) /
-        det;
+  if (ring_pixels.empty()) return false;
+  Plane plane = FitPlane(ring_pixels, [](const RingPixel&) { return true; });
+  {
+    std::vector<double>& residuals = s.residuals;
+    residuals.clear();
+    for (const RingPixel& p : ring_pixels)
+      residuals.push_back(std::abs(p.value - plane.At(p.u, p.v)));
+    std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
+    // 1.4826 x the median absolute residual: the standard deviation of Gaussian noise.
+    const double limit = std::max(3.0 * 1.4826 * residuals[residuals.size() / 2], 3.0);
+    plane = FitPlane(ring_pixels, [&](const RingPixel& p) {
+      return std::abs(p.value - plane.At(p.u, p.v)) <= limit;
+    });
   }
+  const double plane_a = plane.a, plane_b = plane.b, plane_c = plane.c;
 
-  // Intensity-weighted centroid over the grown region, background removed; the second moments
-  // (for the roundness) from the non-negative weights only, so that they stay a covariance.
+  // Intensity-weighted centroid over the grown region, background removed (paper 3.2), the
+  // weight of a pixel growing with its contrast from weight_floor to weight_saturation of the
+  // region's peak and constant above. Within that band the blurred rim places the disc's edge to
+  // a fraction of a pixel. Above it all of the disc weighs the same, so that shading across it
+  // does not pull the centroid. Below it, skin a little brighter than the fitted background (a
+  // lit lip or eyelid beside the marker, inside the grown region) weighs nothing; with weights
+  // from 0 those pixels, many and on one side, moved the centroid by up to a pixel.
   const double sign = options.polarity == MarkerPolarity::kBright ? 1.0 : -1.0;
-  double w_sum = 0, wu = 0, wv = 0;
-  double m_sum = 0, mu = 0, mv = 0, muu = 0, muv = 0, mvv = 0;
+  double peak = 0;
+  for (int j = 0; j < ph; ++j) {
+    const uint8_t* pixels = grey.ptr<uint8_t>(patch.y0 + j) + patch.x0;
+    const size_t row = static_cast<size_t>(j) * ms;
+    const double v = patch.y0 + j - oy;
+    for (int q = 0; q < ms - 1; ++q) {
+      uint64_t bits = self[row + q];
+      while (bits != 0) {
+        const int i = q * 64 + std::countr_zero(bits);
+        bits &= bits - 1;
+        peak = std::max(
+            peak, sign * (pixels[i] - (plane_a + plane_b * (patch.x0 + i - ox) + plane_c * v)));
+      }
+    }
+  }
+  const double floor_level = options.weight_floor * peak;
+  const double cap = options.weight_saturation * peak - floor_level;
+  double w_sum = 0, wu = 0, wv = 0, wuu = 0, wuv = 0, wvv = 0;
   for (int j = 0; j < ph; ++j) {
     const uint8_t* pixels = grey.ptr<uint8_t>(patch.y0 + j) + patch.x0;
     const size_t row = static_cast<size_t>(j) * ms;
@@ -704,22 +773,18 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
         const int i = q * 64 + std::countr_zero(bits);
         bits &= bits - 1;
         const double u = patch.x0 + i - ox;
-        const double weight = sign * (pixels[i] - (row_plane + plane_b * u));
+        const double weight =
+            std::clamp(sign * (pixels[i] - (row_plane + plane_b * u)) - floor_level, 0.0, cap);
         w_sum += weight;
         wu += weight * u;
         wv += weight * v;
-        // Adding zero leaves a sum unchanged: branch-free, where the sign of the weight is noise.
-        const double positive = weight > 0 ? weight : 0.0;
-        m_sum += positive;
-        mu += positive * u;
-        mv += positive * v;
-        muu += positive * u * u;
-        muv += positive * u * v;
-        mvv += positive * v * v;
+        wuu += weight * u * u;
+        wuv += weight * u * v;
+        wvv += weight * v * v;
       }
     }
   }
-  if (!(w_sum > 0) || !(m_sum > 0)) return false;
+  if (!(w_sum > 0)) return false;
   const double cu = wu / w_sum, cv = wv / w_sum;
   detection.x_px = ox + cu;
   detection.y_px = oy + cv;
@@ -735,9 +800,8 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
   if (options.polarity == MarkerPolarity::kDark && centre_grey > options.max_centre_grey)
     return false;
 
-  const double mean_u = mu / m_sum, mean_v = mv / m_sum;
-  const double cuu = muu / m_sum - mean_u * mean_u, cvv = mvv / m_sum - mean_v * mean_v;
-  const double cuv = muv / m_sum - mean_u * mean_v;
+  const double cuu = wuu / w_sum - cu * cu, cvv = wvv / w_sum - cv * cv;
+  const double cuv = wuv / w_sum - cu * cv;
   const double half_trace = 0.5 * (cuu + cvv);
   const double root = std::sqrt(std::max(0.0, 0.25 * (cuu - cvv) * (cuu - cvv) + cuv * cuv));
   const double lambda_max = half_trace + root, lambda_min = half_trace - root;
@@ -780,6 +844,16 @@ void NoteCap(const MarkerDetectorOptions& options, MarkerDetectionResult& result
                             "like noise, or the gradient threshold is too low");
 }
 
+int EdgeSideSign(const MarkerDetectorOptions& options) {
+  if (!options.marker_side_edges) return 0;
+  return options.polarity == MarkerPolarity::kBright ? 1 : -1;
+}
+
+// marker_side_margin in the x16 units of the side values.
+int EdgeSideMargin(const MarkerDetectorOptions& options) {
+  return static_cast<int>(std::lround(16 * options.marker_side_margin));
+}
+
 bool SortedByRows(const MarkerDetection& a, const MarkerDetection& b) {
   if (a.y_px != b.y_px) return a.y_px < b.y_px;
   return a.x_px < b.x_px;
@@ -803,7 +877,8 @@ MarkerDetectionResult MarkerDetector::Detect(const cv::Mat& image) {
   result.gradient_threshold = options_.threshold_mode == GradientThresholdMode::kFixed
                                   ? options_.gradient_threshold
                                   : AutomaticThreshold(grey, {whole}, options_, s);
-  ClosedEdgeMask(grey, whole, result.gradient_threshold, options_.close_gaps, s);
+  ClosedEdgeMask(grey, whole, result.gradient_threshold, options_.close_gaps,
+                 EdgeSideSign(options_), EdgeSideMargin(options_), s);
   FillAndLabel(whole, grey.cols, grey.rows, options_.max_area_px, s);
   result.components = static_cast<int>(s.components.size());
   for (int c = 0; c < result.components; ++c) {
@@ -881,7 +956,8 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
       continue;
     }
     while (true) {
-      ClosedEdgeMask(grey, rect, result.gradient_threshold, options_.close_gaps, s);
+      ClosedEdgeMask(grey, rect, result.gradient_threshold, options_.close_gaps,
+                     EdgeSideSign(options_), EdgeSideMargin(options_), s);
       FillAndLabel(rect, width, height, options_.max_area_px, s);
       PixelRect grown = wanted;
       for (const Component& component : s.components) {

@@ -1,8 +1,9 @@
 #pragma once
 
 // Marker extraction (paper sections 3.1-3.2, NOTES.md): 3x3 Sobel -> bi-level threshold of the
-// gradient magnitude -> gap filling (3x3 closing) -> interior fill -> connected components ->
-// area bounds -> sub-pixel centroid -> grey-level check at the centroid -> sorted order.
+// gradient magnitude, kept on the marker's side of each edge -> gap filling (3x3 closing,
+// optional) -> interior fill -> connected components -> area bounds -> sub-pixel centroid ->
+// grey-level check at the centroid -> sorted order.
 // And the search-window mode of the tracking stage (paper section 7): the same measurement
 // inside small windows around predicted positions, at a cost proportional to the windows' area.
 //
@@ -51,28 +52,49 @@ struct MarkerDetectorOptions {
   int automatic_min_threshold = 24;
   int automatic_max_threshold = 1020;
 
+  // Only the edge pixels on the marker's side of an edge (brighter than the binomial mean of
+  // their 3x3 neighbourhood for bright markers, darker for dark ones). The edge between a marker
+  // and a darker feature beside it (an eye, the lips, the face's outline) then splits at its
+  // middle, where the Laplacian changes sign, so the marker's region stays its own instead of
+  // merging with the feature's edges; the marker's region is the inner half of its ring and the
+  // filled interior. Still a 3x3 decision per pixel, so window mode stays exact.
+  bool marker_side_edges = true;
+  // ... by more than this many grey levels: on a linear ramp between a marker and a feature the
+  // Laplacian is noise around 0, and the split must not depend on it.
+  double marker_side_margin = 2.0;
+
   // Gap filling (NOTES.md 3.1-3.2): a 3x3 morphological closing of the edge image joins ring
   // boundaries broken by one or two pixels before the interior fill.
-  bool close_gaps = true;
+  // Off by default: with marker-side edges a marker's region is whole without it, and on a face
+  // the closing bridges the one- or two-pixel gaps between a marker and the lips or an eyelid.
+  bool close_gaps = false;
 
   // Area bounds on the labelled region (edge ring plus filled interior, in pixels; the region is
   // about one pixel wider all round than the marker's disc). Background regions enclosed by
   // edges are filled only up to max_area_px, so that the face's own outline is never filled.
-  int min_area_px = 12;
+  int min_area_px = 5;
   int max_area_px = 1500;
 
   // Sub-pixel centroid: intensity-weighted over the region grown by centroid_grow_px, after
   // subtracting the local background: a plane a + b x + c y fitted to the ring of width
   // background_ring_px around the grown region (pixels of other regions excluded), so that a
   // shading gradient under the marker does not pull the centroid.
-  int centroid_grow_px = 1;
+  int centroid_grow_px = 2;
   int background_ring_px = 2;
+  // Weights are sign x (grey - background) - weight_floor x peak, clipped to
+  // [0, (weight_saturation - weight_floor) x peak], peak = the region's largest contrast (see
+  // MeasureComponent in marker_detector.cc for why).
+  double weight_floor = 0.5;
+  double weight_saturation = 0.8;
 
   // Grey-level check at the centroid (paper 3.2), in the marker's direction: the bilinear grey
   // at the centroid minus the fitted background there must be at least min_contrast; and the
   // paper's absolute test: a bright marker's grey must be >= min_centre_grey, a dark marker's
-  // <= max_centre_grey.
-  double min_contrast = 12.0;
+  // <= max_centre_grey. 35: retro-reflective markers stand 60-100 grey levels above the skin
+  // around them up to 70 deg from face on, while the bright-side pieces of the face's own
+  // contours (eyelid creases, the silhouette) stay under ~30 (standard take: 3.8 false detections
+  // per image at 35, 10 at 20, for 99.0% and 99.4% recall).
+  double min_contrast = 35.0;
   int min_centre_grey = 0;
   int max_centre_grey = 255;
 

@@ -36,6 +36,7 @@ std::vector<int> MatchToTruth(const std::vector<SyntheticMarker>& truth,
 struct Accuracy {
   int found = 0;
   double rms_px = 0;
+  double mean_dx_px = 0, mean_dy_px = 0;  // The bias: the mean signed error.
 };
 
 Accuracy Measure(const std::vector<SyntheticMarker>& truth,
@@ -48,8 +49,14 @@ Accuracy Measure(const std::vector<SyntheticMarker>& truth,
     ++accuracy.found;
     const MarkerDetection& d = detections[match[t]];
     sum2 += std::pow(d.x_px - truth[t].x_px, 2) + std::pow(d.y_px - truth[t].y_px, 2);
+    accuracy.mean_dx_px += d.x_px - truth[t].x_px;
+    accuracy.mean_dy_px += d.y_px - truth[t].y_px;
   }
-  if (accuracy.found > 0) accuracy.rms_px = std::sqrt(sum2 / accuracy.found);
+  if (accuracy.found > 0) {
+    accuracy.rms_px = std::sqrt(sum2 / accuracy.found);
+    accuracy.mean_dx_px /= accuracy.found;
+    accuracy.mean_dy_px /= accuracy.found;
+  }
   return accuracy;
 }
 
@@ -86,7 +93,13 @@ Scene ClearDiscs(uint32_t seed, double ellipse_fraction = 0.0, int width = 640, 
   return scene;
 }
 
-TEST(MarkerDetector, FindsEveryClearDiscWithCentroidErrorWellUnderFiveHundredthsOfAPixel) {
+// The issue's bound on the standard take, 0.08 px. The centroid's weights grow over the band
+// from half to 80% of the peak contrast only (marker_detector.h), which on a face keeps the lit
+// skin beside a marker out; on these sharp-edged discs it costs the centroid the rim's finest
+// sub-pixel information: 0.04-0.06 px where weights from 0 reached 0.02-0.04.
+constexpr double kCentroidRmsBoundPx = 0.08;
+
+TEST(MarkerDetector, FindsEveryClearDiscWithCentroidErrorUnderTheIssuesBound) {
   MarkerDetector detector;
   double sum2 = 0;
   int found = 0, total = 0;
@@ -103,7 +116,7 @@ TEST(MarkerDetector, FindsEveryClearDiscWithCentroidErrorWellUnderFiveHundredths
   }
   const double rms = std::sqrt(sum2 / found);
   EXPECT_EQ(found, total);
-  EXPECT_LT(rms, 0.04) << "centroid RMS error " << rms << " px";
+  EXPECT_LT(rms, kCentroidRmsBoundPx) << "centroid RMS error " << rms << " px";
   std::cout << "clear discs, noise sigma 2: recall " << found << "/" << total << ", centroid RMS "
             << rms << " px\n";
 }
@@ -115,9 +128,13 @@ TEST(MarkerDetector, CentroidIsUnbiasedWithoutNoise) {
   const MarkerDetectionResult result = MarkerDetector().Detect(scene.image);
   const Accuracy accuracy = Measure(scene.markers, result.detections);
   EXPECT_EQ(accuracy.found, 60);
-  // What is left is the background model (a plane under vignetting) and 8-bit rounding.
-  EXPECT_LT(accuracy.rms_px, 0.02);
-  std::cout << "clear discs without noise: centroid RMS " << accuracy.rms_px << " px\n";
+  // Each disc's error is its rim's sampling on the pixel grid, of either sign: no common shift
+  // beyond a few standard errors of the mean of 60 discs (0.05 / sqrt(60) ~ 0.007 px).
+  EXPECT_LT(std::abs(accuracy.mean_dx_px), 0.025);
+  EXPECT_LT(std::abs(accuracy.mean_dy_px), 0.025);
+  EXPECT_LT(accuracy.rms_px, kCentroidRmsBoundPx);
+  std::cout << "clear discs without noise: centroid RMS " << accuracy.rms_px << " px, mean error ("
+            << accuracy.mean_dx_px << ", " << accuracy.mean_dy_px << ") px\n";
 }
 
 TEST(MarkerDetector, SlantedDiscsAreFoundWithTheirAxisRatioAsRoundness) {
@@ -126,7 +143,7 @@ TEST(MarkerDetector, SlantedDiscsAreFoundWithTheirAxisRatioAsRoundness) {
   const std::vector<int> match = MatchToTruth(scene.markers, result.detections);
   const Accuracy accuracy = Measure(scene.markers, result.detections);
   EXPECT_EQ(accuracy.found, static_cast<int>(scene.markers.size()));
-  EXPECT_LT(accuracy.rms_px, 0.05);
+  EXPECT_LT(accuracy.rms_px, kCentroidRmsBoundPx);
   for (size_t t = 0; t < scene.markers.size(); ++t) {
     if (match[t] < 0) continue;
     // Blur and the region's pixel grid make thin ellipses look a little rounder.
@@ -153,7 +170,7 @@ TEST(MarkerDetector, DarkMarkersNeedDarkPolarity) {
   const Accuracy accuracy = Measure(scene.markers, found.detections);
   EXPECT_EQ(accuracy.found, 60);
   EXPECT_EQ(found.detections.size(), 60u);
-  EXPECT_LT(accuracy.rms_px, 0.04);
+  EXPECT_LT(accuracy.rms_px, kCentroidRmsBoundPx);
 
   EXPECT_TRUE(MarkerDetector().Detect(scene.image).detections.empty())
       << "bright polarity must reject dark discs at the grey-level check";
@@ -244,7 +261,8 @@ TEST(MarkerDetector, PartlyCutDiscsAreFoundAndFlaggedAtTheImageBorder) {
     ASSERT_GE(match[i], 0) << "marker " << i;
     const MarkerDetection& d = result.detections[match[i]];
     EXPECT_EQ(d.touches_image_border, i >= 8) << "marker " << i;
-    if (i < 8) EXPECT_LT(std::hypot(d.x_px - markers[i].x_px, d.y_px - markers[i].y_px), 0.05);
+    // One disc each, noise and all: the per-disc error, a little above the RMS bound.
+    if (i < 8) EXPECT_LT(std::hypot(d.x_px - markers[i].x_px, d.y_px - markers[i].y_px), 0.1);
   }
   for (const MarkerDetection& d : result.detections)
     EXPECT_FALSE(d.x_px > markers[1].x_px + 1 && d.x_px < markers[1].x_px + 30 &&
@@ -297,10 +315,12 @@ TEST(MarkerDetector, FastPathEqualsReferenceOnNoise) {
     options.min_contrast = 0;
     options.min_roundness = 0;
     options.gradient_threshold = 40 + 8 * trial;
+    options.marker_side_edges = trial % 2 == 0;
+    options.close_gaps = trial >= 2;
     const MarkerDetectionResult fast = MarkerDetector(options).Detect(noise);
     ExpectSameDetections(ReferenceDetectMarkers(noise, options), fast.detections, 1e-9,
                          "noise trial " + std::to_string(trial));
-    EXPECT_GT(fast.components, 30);
+    EXPECT_GT(fast.components, 20);
   }
 }
 

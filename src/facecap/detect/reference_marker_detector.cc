@@ -79,9 +79,22 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
   const int threshold = options.threshold_mode == GradientThresholdMode::kFixed
                             ? options.gradient_threshold
                             : MedianMagnitudeThreshold(magnitude, options);
+  // Marker-side edges: 16 x grey minus the [1 2 1] x [1 2 1] weighted sum of the 3x3
+  // neighbourhood, beyond the margin in the marker's direction.
+  const double sign = options.polarity == MarkerPolarity::kBright ? 1.0 : -1.0;
+  const int side_margin = static_cast<int>(std::lround(16 * options.marker_side_margin));
   cv::Mat_<uint8_t> edge(height, width, uint8_t{0});
-  for (int y = 1; y + 1 < height; ++y)
-    for (int x = 1; x + 1 < width; ++x) edge(y, x) = magnitude(y, x) >= threshold ? 1 : 0;
+  for (int y = 1; y + 1 < height; ++y) {
+    for (int x = 1; x + 1 < width; ++x) {
+      int binomial = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          binomial += (2 - std::abs(dx)) * (2 - std::abs(dy)) * at(x + dx, y + dy);
+      const int side = 16 * at(x, y) - binomial;
+      const bool marker_side = !options.marker_side_edges || sign * side > side_margin;
+      edge(y, x) = magnitude(y, x) >= threshold && marker_side ? 1 : 0;
+    }
+  }
 
   // Closing: 3x3 maximum, then 3x3 minimum, over the neighbours inside the image.
   cv::Mat_<uint8_t> closed = edge.clone();
@@ -142,7 +155,6 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
   }
 
   const int grow = options.centroid_grow_px, ring = options.background_ring_px;
-  const double sign = options.polarity == MarkerPolarity::kBright ? 1.0 : -1.0;
   std::vector<MarkerDetection> detections;
   for (size_t r = 0; r < regions.size(); ++r) {
     const std::vector<Pixel>& region = regions[r];
@@ -186,36 +198,52 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
       }
     }
     if (ring_pixels.empty()) continue;
-    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-    double mean = 0;
-    for (const Pixel& p : ring_pixels) {
-      const Eigen::Vector3d row(1.0, p.x - ox, p.y - oy);
-      normal += row * row.transpose();
-      rhs += row * at(p.x, p.y);
-      mean += at(p.x, p.y);
-    }
-    const double n = static_cast<double>(ring_pixels.size());
-    Eigen::Vector3d plane(mean / n, 0, 0);
-    if (n >= 6 && std::abs(normal.determinant()) > 1e-6 * n * n * n)
-      plane = normal.partialPivLu().solve(rhs);
+    // Least squares over the ring, then again without the pixels beyond 3 robust sigmas of it.
+    auto fit_plane = [&](const std::vector<Pixel>& pixels) {
+      Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+      for (const Pixel& p : pixels) {
+        const Eigen::Vector3d row(1.0, p.x - ox, p.y - oy);
+        normal += row * row.transpose();
+        rhs += row * at(p.x, p.y);
+      }
+      const double n = static_cast<double>(pixels.size());
+      Eigen::Vector3d plane(rhs(0) / n, 0, 0);
+      if (n >= 6 && std::abs(normal.determinant()) > 1e-6 * n * n * n)
+        plane = normal.partialPivLu().solve(rhs);
+      return plane;
+    };
+    auto plane_at = [](const Eigen::Vector3d& plane, double u, double v) {
+      return plane(0) + plane(1) * u + plane(2) * v;
+    };
+    Eigen::Vector3d plane = fit_plane(ring_pixels);
+    std::vector<double> residuals;
+    for (const Pixel& p : ring_pixels)
+      residuals.push_back(std::abs(at(p.x, p.y) - plane_at(plane, p.x - ox, p.y - oy)));
+    std::sort(residuals.begin(), residuals.end());
+    const double limit = std::max(3.0 * 1.4826 * residuals[residuals.size() / 2], 3.0);
+    std::vector<Pixel> kept;
+    for (const Pixel& p : ring_pixels)
+      if (std::abs(at(p.x, p.y) - plane_at(plane, p.x - ox, p.y - oy)) <= limit) kept.push_back(p);
+    plane = kept.empty() ? Eigen::Vector3d::Zero() : fit_plane(kept);
 
-    double w_sum = 0, m_sum = 0;
-    Eigen::Vector2d w_first = Eigen::Vector2d::Zero(), m_first = Eigen::Vector2d::Zero();
-    Eigen::Matrix2d m_second = Eigen::Matrix2d::Zero();
+    double peak = 0;
+    for (const Pixel& p : region)
+      peak = std::max(peak, sign * (at(p.x, p.y) - plane_at(plane, p.x - ox, p.y - oy)));
+    const double floor_level = options.weight_floor * peak;
+    const double cap = options.weight_saturation * peak - floor_level;
+    double w_sum = 0;
+    Eigen::Vector2d w_first = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d w_second = Eigen::Matrix2d::Zero();
     for (const Pixel& p : grown_pixels) {
       const Eigen::Vector2d uv(p.x - ox, p.y - oy);
-      const double weight =
-          sign * (at(p.x, p.y) - (plane(0) + plane(1) * uv.x() + plane(2) * uv.y()));
+      const double contrast = sign * (at(p.x, p.y) - plane_at(plane, uv.x(), uv.y()));
+      const double weight = std::clamp(contrast - floor_level, 0.0, cap);
       w_sum += weight;
       w_first += weight * uv;
-      if (weight > 0) {
-        m_sum += weight;
-        m_first += weight * uv;
-        m_second += weight * uv * uv.transpose();
-      }
+      w_second += weight * uv * uv.transpose();
     }
-    if (!(w_sum > 0) || !(m_sum > 0)) continue;
+    if (!(w_sum > 0)) continue;
     const Eigen::Vector2d centroid_uv = w_first / w_sum;
     MarkerDetection detection;
     detection.x_px = ox + centroid_uv.x();
@@ -231,15 +259,13 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
     const double fx = detection.x_px - x0, fy = detection.y_px - y0;
     const double centre_grey = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
                                fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
-    detection.contrast =
-        sign * (centre_grey - (plane(0) + plane(1) * centroid_uv.x() + plane(2) * centroid_uv.y()));
+    detection.contrast = sign * (centre_grey - plane_at(plane, centroid_uv.x(), centroid_uv.y()));
     if (detection.contrast < options.min_contrast) continue;
     if (options.polarity == MarkerPolarity::kBright && centre_grey < options.min_centre_grey)
       continue;
     if (options.polarity == MarkerPolarity::kDark && centre_grey > options.max_centre_grey)
       continue;
-    const Eigen::Vector2d mean_uv = m_first / m_sum;
-    const Eigen::Matrix2d covariance = m_second / m_sum - mean_uv * mean_uv.transpose();
+    const Eigen::Matrix2d covariance = w_second / w_sum - centroid_uv * centroid_uv.transpose();
     const Eigen::Vector2d lambda =
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(covariance).eigenvalues();
     detection.roundness = lambda(1) > 0 ? std::sqrt(std::max(0.0, lambda(0)) / lambda(1)) : 0;

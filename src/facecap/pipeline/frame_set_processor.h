@@ -23,18 +23,8 @@
 namespace facecap {
 
 struct PipelineOptions {
-  // Markers on a face 800 mm away are 4-9 px across at 640x480: small, blurred discs whose
-  // thin edge rings the 3x3 closing merges with the skin's shading, so no closing, a higher edge
-  // threshold and smaller regions than the detector's defaults (measured on the standard take:
-  // 46, 37, 42 of the 48, 44, 46 markers in view on its first frame, against 28, 25, 18).
-  MarkerDetectorOptions detector = [] {
-    MarkerDetectorOptions options;
-    options.gradient_threshold = 180;
-    options.close_gaps = false;
-    options.min_area_px = 3;
-    options.min_contrast = 8;
-    return options;
-  }();
+  // The detector's defaults are those measured on the standard take (README, issue 5).
+  MarkerDetectorOptions detector;
   ReconstructionOptions reconstruction;
   // The initial stage labels a frame when 80% of the markers have a point: on the standard
   // take the markers at the sides of the head are seen by one camera only and give no point
