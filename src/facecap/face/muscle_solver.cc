@@ -8,7 +8,14 @@
 namespace facecap {
 namespace {
 
-BoundedLeastSquares MakeSolver(Eigen::MatrixXd basis, const MuscleSolverOptions& options) {
+// The weight (mm per unit of contraction) of the rows that hold each contraction near its
+// anchor when the seen markers leave some undetermined: small beside the millimetres a muscle
+// moves its markers, so that the muscles the markers do determine barely feel it.
+constexpr double kAnchorWeightMm = 0.01;
+
+// The solver of min |M c - g|^2 within the bounds; `anchored`: of [M; kAnchorWeightMm I].
+BoundedLeastSquares MakeSolver(Eigen::MatrixXd basis, const MuscleSolverOptions& options,
+                               bool anchored) {
   options.Check();
   const std::string where = "MuscleSolver";
   if (basis.rows() == 0 || basis.rows() % 3 != 0) {
@@ -21,6 +28,11 @@ BoundedLeastSquares MakeSolver(Eigen::MatrixXd basis, const MuscleSolverOptions&
                    "mouth opening");
   }
   const int n = static_cast<int>(basis.cols());
+  if (anchored) {
+    Eigen::MatrixXd with_anchors(basis.rows() + n, n);
+    with_anchors << basis, kAnchorWeightMm * Eigen::MatrixXd::Identity(n, n);
+    basis = std::move(with_anchors);
+  }
   Eigen::VectorXd lower = Eigen::VectorXd::Constant(n, options.muscle_lower);
   Eigen::VectorXd upper = Eigen::VectorXd::Constant(n, options.muscle_upper);
   lower(n - 1) = options.mouth_opening_lower;
@@ -48,7 +60,8 @@ void MuscleSolverOptions::Check() const {
 }
 
 MuscleSolver::MuscleSolver(Eigen::MatrixXd displacement_basis, const MuscleSolverOptions& options)
-    : solver_(MakeSolver(std::move(displacement_basis), options)) {}
+    : anchored_solver_(MakeSolver(displacement_basis, options, /*anchored=*/true)),
+      solver_(MakeSolver(std::move(displacement_basis), options, /*anchored=*/false)) {}
 
 MuscleSolve MuscleSolver::Solve(const Eigen::VectorXd& displacements_mm,
                                 std::span<const bool> marker_seen,
@@ -70,6 +83,21 @@ MuscleSolve MuscleSolver::Solve(const Eigen::VectorXd& displacements_mm,
       for (int axis = 0; axis < 3; ++axis) row_weights[3 * i + axis] = marker_seen[i] ? 1 : 0;
     }
     summary = solver_.Solve(displacements_mm, row_weights, previous_contractions);
+    if (summary.status == BoundedLeastSquaresStatus::kRankDeficient && result.markers_seen > 0) {
+      // Some muscles move no seen marker (a side of the face out of view): they are held near
+      // the previous frame's contractions (else the neutral 0) by the anchor rows, the others
+      // solved as before.
+      const int n = contractions();
+      Eigen::VectorXd anchored_target(solver_.rows() + n);
+      anchored_target << displacements_mm, Eigen::VectorXd::Zero(n);
+      if (static_cast<int>(previous_contractions.size()) == n) {
+        for (int j = 0; j < n; ++j)
+          anchored_target(solver_.rows() + j) = kAnchorWeightMm * previous_contractions[j];
+      }
+      row_weights.resize(solver_.rows() + n, 1.0);
+      summary = anchored_solver_.Solve(anchored_target, row_weights, previous_contractions);
+      result.anchored = summary.status == BoundedLeastSquaresStatus::kSolved;
+    }
   }
   result.status = summary.status;
   result.message = std::move(summary.message);

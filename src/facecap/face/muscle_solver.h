@@ -31,6 +31,9 @@ struct MuscleSolve {
   int markers_seen = 0;
   int iterations = 0;
   double kkt_residual = 0.0;  // As BoundedLeastSquaresSummary::kkt_residual, in mm^2.
+  // The seen markers did not determine every muscle: those they do not were held near the
+  // previous frame's contractions (see MuscleSolver::Solve).
+  bool anchored = false;
 
   bool ok() const { return status == BoundedLeastSquaresStatus::kSolved; }
 };
@@ -48,16 +51,20 @@ class MuscleSolver {
   // Solves min |M c - g|^2 over the seen markers within the bounds (NOTES.md 5.1), exactly.
   // `displacements_mm` is g, laid out as M's rows; `marker_seen` (empty: all seen) drops the
   // markers not seen this frame; `previous_contractions` (empty or one per column) warm-starts
-  // the active set. A frame with too few markers seen to determine every muscle gives
-  // status kRankDeficient, not an exception. Throws facecap::Error (kBadInput) on wrong sizes.
+  // the active set. When the seen markers do not determine every muscle, the problem gains one
+  // row per contraction, 0.01 mm x (c_j - previous c_j) (the neutral 0 without a previous
+  // frame), which holds the undetermined ones and barely moves the others; the result says
+  // `anchored`. No marker seen at all gives status kRankDeficient, not an exception. Throws
+  // facecap::Error (kBadInput) on wrong sizes.
   MuscleSolve Solve(const Eigen::VectorXd& displacements_mm, std::span<const bool> marker_seen = {},
                     std::span<const double> previous_contractions = {}) const;
 
-  int markers() const { return solver_.rows() / 3; }
+  int markers() const { return static_cast<int>(solver_.rows()) / 3; }
   int contractions() const { return solver_.cols(); }
   const BoundedLeastSquares& solver() const { return solver_; }
 
  private:
+  BoundedLeastSquares anchored_solver_;  // [M; 0.01 I]: the rank-deficient frames.
   BoundedLeastSquares solver_;
 };
 

@@ -104,6 +104,40 @@ TEST(MuscleSolver, UnseenMarkersAreLeftOut) {
             BoundedLeastSquaresStatus::kRankDeficient);
 }
 
+TEST(MuscleSolver, HoldsTheMusclesNoSeenMarkerDeterminesAtTheirPreviousValues) {
+  std::mt19937 rng(5);
+  const Eigen::MatrixXd basis = FaceLikeBasis(rng);
+  const MuscleSolver solver(basis);
+  Eigen::VectorXd truth = Eigen::VectorXd::LinSpaced(19, 0.0, 0.6);
+  const Eigen::VectorXd displacements = basis * truth;
+  // Hide every marker muscle 4 moves: nothing seen determines it.
+  bool seen[50];
+  for (int i = 0; i < 50; ++i) seen[i] = basis.block<3, 1>(3 * i, 4).isZero();
+  std::vector<double> previous(19, 0.2);
+  previous[4] = 0.7;
+  const MuscleSolve solve = solver.Solve(displacements, std::span<const bool>(seen, 50), previous);
+  ASSERT_TRUE(solve.ok()) << solve.message;
+  EXPECT_TRUE(solve.anchored);
+  // Muscles that move no seen marker (4, and any sharing its markers) keep their previous
+  // values; the others are as the seen markers say, to within what the 0.01 mm rows pull.
+  int held = 0;
+  for (int j = 0; j < 19; ++j) {
+    bool determined = false;
+    for (int i = 0; i < 50; ++i) determined |= seen[i] && !basis.block<3, 1>(3 * i, j).isZero();
+    if (!determined) {
+      ++held;
+      EXPECT_NEAR(solve.contractions(j), previous[j], 1e-9) << "muscle " << j;
+    } else {
+      EXPECT_NEAR(solve.contractions(j), truth(j), 1e-3) << "muscle " << j;
+    }
+  }
+  EXPECT_GE(held, 1);
+  // With every marker seen the solve is exact and not anchored.
+  const MuscleSolve all = solver.Solve(displacements, {}, previous);
+  EXPECT_FALSE(all.anchored);
+  EXPECT_LT((all.contractions - truth).lpNorm<Eigen::Infinity>(), 1e-9);
+}
+
 TEST(MuscleSolver, RejectsBadInput) {
   EXPECT_THROW(MuscleSolver(Eigen::MatrixXd::Identity(4, 4)), Error);  // Not 3 rows per marker.
   MuscleSolverOptions options;
