@@ -15,7 +15,8 @@ std::string Format(const char* format, double value) {
 
 }  // namespace
 
-nlohmann::json CalibrationReportJson(const RigCalibration& calibration, const BoardSpec& board) {
+nlohmann::json CalibrationReportJson(const RigCalibration& calibration, const BoardSpec& board,
+                                     const RigAccuracy* accuracy_against_truth) {
   nlohmann::json report;
   report["board"] = board.ToString();
   report["rms_px"] = calibration.rms_px;
@@ -57,12 +58,14 @@ nlohmann::json CalibrationReportJson(const RigCalibration& calibration, const Bo
            {"axis_angle_deg", calibration.rig.AxisAngleDeg(i, j)}});
     }
   }
+  if (accuracy_against_truth != nullptr) report["truth"] = RigAccuracyJson(*accuracy_against_truth);
   return report;
 }
 
 void WriteCalibrationReport(const RigCalibration& calibration, const BoardSpec& board,
-                            const std::filesystem::path& path) {
-  const nlohmann::json report = CalibrationReportJson(calibration, board);
+                            const std::filesystem::path& path,
+                            const RigAccuracy* accuracy_against_truth) {
+  const nlohmann::json report = CalibrationReportJson(calibration, board, accuracy_against_truth);
   WriteFileAtomically(path, [&](std::ostream& out) { out << report.dump(2) << '\n'; });
 }
 
