@@ -1,6 +1,9 @@
 #include "facecap/calib/board_detection.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -67,6 +70,30 @@ std::optional<BoardObservation> DetectCharuco(const cv::Mat& grey, const BoardSp
   std::vector<int> ids;
   cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, grey, board, corners, ids);
   if (ids.empty()) return std::nullopt;
+  // interpolateCornersCharuco refines each corner in a window large enough to take in the
+  // edges of the markers beside it, which pulls the corner off the squares' crossing (by about
+  // half a pixel on the simulated preset). Refined again in a window that stays inside the white
+  // gap between the corner and those markers, (square - marker) / 2 on each side, measured where
+  // the view foreshortens the squares most, the corners become as accurate as a checkerboard's.
+  std::map<int, cv::Point2f> corner_by_id;
+  for (size_t i = 0; i < ids.size(); ++i) corner_by_id[ids[i]] = corners[i];
+  double smallest_square_px = std::numeric_limits<double>::infinity();
+  for (const auto& [id, corner] : corner_by_id) {
+    const bool last_column = (id + 1) % spec.CornerCols() == 0;
+    for (const int neighbour : {last_column ? -1 : id + 1, id + spec.CornerCols()}) {
+      const auto found = corner_by_id.find(neighbour);
+      if (found != corner_by_id.end()) {
+        smallest_square_px = std::min(smallest_square_px, cv::norm(found->second - corner));
+      }
+    }
+  }
+  if (std::isfinite(smallest_square_px)) {
+    const double gap_px =
+        0.5 * (spec.square_mm - spec.marker_mm) / spec.square_mm * smallest_square_px;
+    const int half_window = std::max(2, static_cast<int>(0.8 * gap_px));
+    cv::cornerSubPix(grey, corners, cv::Size(half_window, half_window), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-3));
+  }
   BoardObservation observation;
   for (size_t i = 0; i < ids.size(); ++i) {
     observation.corner_ids.push_back(ids[i]);
