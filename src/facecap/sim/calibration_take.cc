@@ -1,6 +1,7 @@
 #include "facecap/sim/calibration_take.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <opencv2/core/persistence.hpp>
 
@@ -21,6 +22,8 @@ void CalibrationTakeOptions::Check() const {
   if (views < 1 || views > 1000) throw BadInput("--views", "must be in [1, 1000]");
   if (!(max_tilt_deg >= 0 && max_tilt_deg < 70))
     throw BadInput("max_tilt_deg", "must be in [0, 70)");
+  if (!(min_distance_scale > 0 && max_distance_scale >= min_distance_scale))
+    throw BadInput("distance scales", "need 0 < min_distance_scale <= max_distance_scale");
   if (!(target_in_rig.z() > 0))
     throw BadInput("target_in_rig", "must lie in front of the rig (z > 0)");
   sensor.Check();
@@ -33,38 +36,68 @@ Eigen::Matrix3d AxisRotation(const Eigen::Vector3d& axis, double angle) {
   return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
 }
 
-// Whether every corner and the sheet outline project well inside every image with the board's
-// front towards the camera.
-bool SeenWholeByEveryCamera(const Rig& rig, const Board& board, const Rigid3& rig_from_board,
-                            double margin_px) {
-  const Eigen::Vector4d sheet = board.SheetBounds();
-  std::vector<Eigen::Vector3d> points = board.corners_in_board();
-  for (double x : {sheet[0], sheet[2]}) {
-    for (double y : {sheet[1], sheet[3]}) points.emplace_back(x, y, 0);
-  }
+// Whether the board's front is towards `camera`, at least 25 degrees from grazing so that every
+// corner is well defined (a board seen from behind would show a mirrored pattern).
+bool FacesCamera(const Camera& camera, const Board& board, const Rigid3& rig_from_board) {
   const Eigen::Vector3d normal_in_rig = rig_from_board.rotation.col(2);
   const double front = board.front_is_negative_z() ? -1 : 1;
-  for (const Camera& camera : rig.cameras) {
-    const Eigen::Vector3d to_camera =
-        (camera.CenterInRig() - rig_from_board.translation).normalized();
-    // At least 25 degrees from grazing so that every corner is well defined.
-    if (front * normal_in_rig.dot(to_camera) < std::sin(25.0 * std::numbers::pi / 180))
+  const Eigen::Vector3d to_camera =
+      (camera.CenterInRig() - rig_from_board.translation).normalized();
+  return front * normal_in_rig.dot(to_camera) >= std::sin(25.0 * std::numbers::pi / 180);
+}
+
+// Whether every corner of the pattern projects at least `margin_px` inside the image.
+bool PatternInsideImage(const Camera& camera, const Board& board, const Rigid3& rig_from_board,
+                        double margin_px) {
+  for (const Eigen::Vector3d& corner : board.corners_in_board()) {
+    const std::optional<Eigen::Vector2d> pixel = camera.Project(rig_from_board * corner);
+    if (!pixel || pixel->x() < margin_px || pixel->y() < margin_px ||
+        pixel->x() > camera.image_width - 1 - margin_px ||
+        pixel->y() > camera.image_height - 1 - margin_px) {
       return false;
-    for (size_t i = 0; i < points.size(); ++i) {
-      const std::optional<Eigen::Vector2d> pixel = camera.Project(rig_from_board * points[i]);
-      // The sheet's outer corners may lie outside the image; the pattern must not.
-      const double margin = i < board.corners_in_board().size() ? margin_px : -1e9;
-      if (!pixel || pixel->x() < margin || pixel->y() < margin ||
-          pixel->x() > camera.image_width - 1 - margin ||
-          pixel->y() > camera.image_height - 1 - margin) {
-        return false;
-      }
     }
   }
   return true;
 }
 
 }  // namespace
+
+// The board turned by `rotation` with its pattern centred on the viewing ray of `aim_pixel` of
+// `camera`, `distance_mm` from the camera.
+Rigid3 BoardOnRay(const Camera& camera, const Eigen::Vector2d& aim_pixel, double distance_mm,
+                  const Eigen::Matrix3d& rotation, const Eigen::Vector3d& pattern_centre) {
+  const Eigen::Vector3d centre_in_rig =
+      camera.CenterInRig() + distance_mm * camera.PixelToRayInRig(aim_pixel);
+  return Rigid3(rotation, centre_in_rig - rotation * pattern_centre);
+}
+
+// The board slid along the image (its centre's ray turned, distance and rotation kept) until its
+// pattern's outermost corners lie `margin_px` inside the image edges nearest `image_corner`: a
+// board pushed into one corner of the image. A few steps suffice, the image of the pattern
+// moving almost rigidly with its centre.
+Rigid3 BoardIntoImageCorner(const Camera& camera, const Board& board,
+                            const Eigen::Vector2d& image_corner, double margin_px,
+                            double distance_mm, const Eigen::Matrix3d& rotation,
+                            const Eigen::Vector3d& pattern_centre) {
+  const Eigen::Vector2d image_centre(0.5 * (camera.image_width - 1),
+                                     0.5 * (camera.image_height - 1));
+  const Eigen::Vector2d towards_corner = (image_corner - image_centre).cwiseSign();
+  const Eigen::Vector2d wanted_extreme = image_corner - margin_px * towards_corner;
+  Eigen::Vector2d aim_pixel = image_centre;
+  Rigid3 rig_from_board = BoardOnRay(camera, aim_pixel, distance_mm, rotation, pattern_centre);
+  for (int step = 0; step < 4; ++step) {
+    // Along each image axis, the pattern's farthest reach towards the image corner.
+    Eigen::Vector2d extreme = -std::numeric_limits<double>::infinity() * Eigen::Vector2d::Ones();
+    for (const Eigen::Vector3d& corner : board.corners_in_board()) {
+      const std::optional<Eigen::Vector2d> pixel = camera.Project(rig_from_board * corner);
+      if (!pixel) return rig_from_board;  // Behind the camera: rejected by the caller.
+      extreme = extreme.cwiseMax(pixel->cwiseProduct(towards_corner));
+    }
+    aim_pixel += wanted_extreme - extreme.cwiseProduct(towards_corner);
+    rig_from_board = BoardOnRay(camera, aim_pixel, distance_mm, rotation, pattern_centre);
+  }
+  return rig_from_board;
+}
 
 std::vector<Rigid3> MakeBoardPoses(const Rig& rig, const Board& board,
                                    const CalibrationTakeOptions& options, SimRandom& random) {
@@ -78,33 +111,74 @@ std::vector<Rigid3> MakeBoardPoses(const Rig& rig, const Board& board,
                                      ? Eigen::Matrix3d::Identity()
                                      : AxisRotation(Eigen::Vector3d::UnitX(), std::numbers::pi);
   const double tilt = options.max_tilt_deg * std::numbers::pi / 180;
+  constexpr int kAttempts = 4000;
   std::vector<Rigid3> poses;
   for (int view = 0; view < options.views; ++view) {
+    // Two kinds of views, each aimed at one camera, the cameras in turn. Every third view is
+    // seen whole by every camera: these tie the cameras' poses together. The others push the
+    // pattern into one corner of one camera's image (for each camera the four corners in turn),
+    // where the lens distorts most and a distortion model fitted nearer the centre strays
+    // farthest; the other cameras see them in part or not at all, as a board waved in front of
+    // a real rig is seen.
+    const bool shared = view % 3 == 0;
+    const int index_of_kind = shared ? view / 3 : view - view / 3 - 1;
+    const int aim = index_of_kind % rig.size();
+    const Camera& aim_camera = rig.cameras[aim];
+    const int corner_index = (index_of_kind / rig.size()) % 4;
+    const Eigen::Vector2d image_corner((corner_index % 2) * (aim_camera.image_width - 1.0),
+                                       (corner_index / 2) * (aim_camera.image_height - 1.0));
+    const double target_distance = (options.target_in_rig - aim_camera.CenterInRig()).norm();
     bool found = false;
-    for (int attempt = 0; attempt < 2000 && !found; ++attempt) {
-      // Tilts alternate in sign between views so that the set spans both directions about both
-      // axes (what Zhang's method needs to pin down the focal length).
-      const double sign_x = (view % 2 == 0) ? 1 : -1;
-      const double sign_y = (view % 4 < 2) ? 1 : -1;
-      const double tilt_x = sign_x * random.Uniform(0.25, 1.0) * tilt;
-      const double tilt_y = sign_y * random.Uniform(0.25, 1.0) * tilt;
+    for (int attempt = 0; attempt < kAttempts && !found; ++attempt) {
+      // Tilts alternate in sign between views of each kind so that the set spans both
+      // directions about both axes (what Zhang's method needs to pin down the focal length).
+      const double sign_x = index_of_kind % 2 == 0 ? 1 : -1;
+      const double sign_y = (index_of_kind / 2) % 2 == 0 ? 1 : -1;
+      const double tilt_x = sign_x * random.Uniform(0.35, 1.0) * tilt;
+      const double tilt_y = sign_y * random.Uniform(0.35, 1.0) * tilt;
       const double roll = random.Uniform(-20, 20) * std::numbers::pi / 180;
-      const double scale = random.Uniform(0.8, 1.15);
-      const Eigen::Vector3d shift(random.Uniform(-40, 40), random.Uniform(-30, 30), 0);
+      // Shared views are tilted from facing the rig; corner views from facing their camera, as
+      // a board is shown to one camera.
+      const Eigen::Matrix3d base =
+          shared ? Eigen::Matrix3d(Eigen::Matrix3d::Identity())
+                 : Eigen::Matrix3d(aim_camera.cam_from_rig.rotation.transpose());
+      const Eigen::Matrix3d rotation = base * AxisRotation(Eigen::Vector3d::UnitX(), tilt_x) *
+                                       AxisRotation(Eigen::Vector3d::UnitY(), tilt_y) *
+                                       AxisRotation(Eigen::Vector3d::UnitZ(), roll) * facing;
+      const double distance =
+          target_distance * random.Uniform(options.min_distance_scale, options.max_distance_scale);
       Rigid3 rig_from_board;
-      rig_from_board.rotation = AxisRotation(Eigen::Vector3d::UnitX(), tilt_x) *
-                                AxisRotation(Eigen::Vector3d::UnitY(), tilt_y) *
-                                AxisRotation(Eigen::Vector3d::UnitZ(), roll) * facing;
-      const Eigen::Vector3d centre_in_rig = options.target_in_rig * scale + shift;
-      rig_from_board.translation = centre_in_rig - rig_from_board.rotation * pattern_centre;
-      if (SeenWholeByEveryCamera(rig, board, rig_from_board, options.image_margin_px)) {
+      if (shared) {
+        // Anywhere in the aimed-at camera's image at first, nearer its centre as attempts fail,
+        // so that a rig whose cameras overlap little still gets its views.
+        const double spread = 1.0 - static_cast<double>(attempt) / kAttempts;
+        const Eigen::Vector2d aim_pixel(
+            0.5 * (aim_camera.image_width - 1) * (1 + spread * random.Uniform(-1, 1)),
+            0.5 * (aim_camera.image_height - 1) * (1 + spread * random.Uniform(-1, 1)));
+        rig_from_board = BoardOnRay(aim_camera, aim_pixel, distance, rotation, pattern_centre);
+      } else {
+        // Up to 10 px short of the margin: not every board is held exactly into the corner.
+        const double margin = options.image_margin_px + random.Uniform(0, 10);
+        rig_from_board = BoardIntoImageCorner(aim_camera, board, image_corner, margin, distance,
+                                              rotation, pattern_centre);
+      }
+      bool seen = true;
+      for (int c = 0; c < rig.size() && seen; ++c) {
+        const Camera& camera = rig.cameras[c];
+        seen = FacesCamera(camera, board, rig_from_board) &&
+               (!(shared || c == aim) ||
+                PatternInsideImage(camera, board, rig_from_board, options.image_margin_px));
+      }
+      if (seen) {
         poses.push_back(rig_from_board);
         found = true;
       }
     }
     if (!found) {
       throw BadInput("--board '" + board.spec().ToString() + "'",
-                     "no pose found in which every camera of the rig sees the whole board",
+                     shared ? "no pose found in which every camera of the rig sees the whole board"
+                            : "no pose found in which camera '" + aim_camera.name +
+                                  "' sees the whole board facing it",
                      "use a smaller board (fewer or smaller squares) or a rig whose cameras "
                      "overlap more");
     }

@@ -29,11 +29,14 @@ struct CalibrationTakeOptions {
   int views = 24;
   uint64_t seed = 1;
   FrameFormat format = FrameFormat::kImages;
-  // Where the board is held: around this point (rig frame, mm), at distances from the cameras'
-  // midpoint scaled by [0.8, 1.15].
+  // Where the cameras look (rig frame, mm). The board's pattern is centred on the viewing ray of
+  // a pixel anywhere in one camera's image (each camera in turn), at that camera's distance to
+  // this point scaled by [min_distance_scale, max_distance_scale].
   Eigen::Vector3d target_in_rig = Eigen::Vector3d(200, 0, 800);
+  double min_distance_scale = 0.7;
+  double max_distance_scale = 1.2;
   // Tilt of the board away from facing the rig, about its x and y axes, up to (deg).
-  double max_tilt_deg = 35;
+  double max_tilt_deg = 45;
   // Every corner must project at least this far inside every image (px).
   double image_margin_px = 20;
   SensorOptions sensor;

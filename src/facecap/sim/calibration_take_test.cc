@@ -22,6 +22,20 @@ fs::path TestDir(const std::string& name) {
   return dir;
 }
 
+// Whether every truth corner lies `margin_px` inside the image, as the preset places the board
+// for the cameras that must see it whole: the views that push the board into one camera's image
+// corner are seen in part, or not at all, by the others.
+bool WholeInImage(const std::vector<cv::Point2d>& corners, const Camera& camera, double margin_px) {
+  for (const cv::Point2d& corner : corners) {
+    if (corner.x < margin_px || corner.y < margin_px ||
+        corner.x > camera.image_width - 1 - margin_px ||
+        corner.y > camera.image_height - 1 - margin_px) {
+      return false;
+    }
+  }
+  return true;
+}
+
 // Truth corners of one view and camera from truth/board_corners.csv.
 std::vector<cv::Point2d> TruthCorners(const CsvTable& table, int view, int camera) {
   std::vector<cv::Point2d> corners;
@@ -35,7 +49,7 @@ std::vector<cv::Point2d> TruthCorners(const CsvTable& table, int view, int camer
   return corners;
 }
 
-TEST(CalibrationTakeTest, OpenCvFindsTheCheckerboardInEveryImageAtTheTruthCorners) {
+TEST(CalibrationTakeTest, OpenCvFindsTheCheckerboardWhereverSeenWholeAtTheTruthCorners) {
   const fs::path out = TestDir("checkerboard");
   const Rig rig = MakePaperRig();
   CalibrationTakeOptions options;
@@ -59,17 +73,24 @@ TEST(CalibrationTakeTest, OpenCvFindsTheCheckerboardInEveryImageAtTheTruthCorner
 
   const CsvTable corners = ReadCsv(out / "truth" / "board_corners.csv");
   double worst = 0;
+  int images_seen_whole = 0, images_not_found = 0;
   for (int view = 0; view < 20; ++view) {
     const std::vector<cv::Mat> images = take.ReadFrameSet(view);
     for (int camera = 0; camera < rig.size(); ++camera) {
+      const std::vector<cv::Point2d> truth_corners = TruthCorners(corners, view, camera);
+      if (!WholeInImage(truth_corners, rig.cameras[camera], options.image_margin_px)) continue;
+      ++images_seen_whole;
       std::vector<cv::Point2f> found;
-      ASSERT_TRUE(
-          cv::findChessboardCorners(images[camera], cv::Size(9, 6), found,
-                                    cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
-          << "view " << view << " camera " << camera;
+      // In a shared view (every third) every camera must find the board; a board pushed into
+      // another camera's image corner is steeply tilted for this one and sometimes not found.
+      if (!cv::findChessboardCorners(images[camera], cv::Size(9, 6), found,
+                                     cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
+        EXPECT_NE(view % 3, 0) << "view " << view << " camera " << camera;
+        ++images_not_found;
+        continue;
+      }
       cv::cornerSubPix(images[camera], found, cv::Size(5, 5), cv::Size(-1, -1),
                        cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-3));
-      const std::vector<cv::Point2d> truth_corners = TruthCorners(corners, view, camera);
       ASSERT_EQ(truth_corners.size(), found.size());
       // findChessboardCorners may start from either end of the board.
       double forward = 0, reverse = 0;
@@ -83,7 +104,11 @@ TEST(CalibrationTakeTest, OpenCvFindsTheCheckerboardInEveryImageAtTheTruthCorner
       worst = std::max(worst, error);
     }
   }
-  std::cout << "worst corner error over 20 views x 3 cameras: " << worst << " px\n";
+  // Every camera sees the shared views (every third, 7 of 20) whole, and each of the other 13
+  // views is seen whole at least by the camera whose image corner it reaches into.
+  EXPECT_GE(images_seen_whole, 3 * 7 + 13);
+  EXPECT_LE(images_not_found, images_seen_whole / 10);
+  std::cout << "worst corner error over " << images_seen_whole << " images: " << worst << " px\n";
 }
 
 TEST(CalibrationTakeTest, OpenCvFindsTheCharucoCorners) {
@@ -102,21 +127,23 @@ TEST(CalibrationTakeTest, OpenCvFindsTheCharucoCorners) {
   for (int view = 0; view < 3; ++view) {
     const std::vector<cv::Mat> images = take.ReadFrameSet(view);
     for (int camera = 0; camera < rig.size(); ++camera) {
+      const std::vector<cv::Point2d> truth_corners = TruthCorners(corners, view, camera);
+      if (!WholeInImage(truth_corners, rig.cameras[camera], options.image_margin_px)) continue;
       std::vector<std::vector<cv::Point2f>> marker_corners;
       std::vector<int> marker_ids;
       cv::aruco::detectMarkers(images[camera], board.charuco()->dictionary, marker_corners,
                                marker_ids);
-      ASSERT_GE(marker_ids.size(), 15u) << "view " << view << " camera " << camera;
+      // Of 17 markers: those of a board pushed into an image corner may be cut by its edges.
+      ASSERT_GE(marker_ids.size(), 12u) << "view " << view << " camera " << camera;
       std::vector<cv::Point2f> found;
       std::vector<int> ids;
       cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, images[camera],
                                            board.charuco(), found, ids);
-      ASSERT_GE(ids.size(), 20u) << "view " << view << " camera " << camera;
+      ASSERT_GE(ids.size(), 16u) << "view " << view << " camera " << camera;
       // A 3x3 window, as ChArUco calibration uses: the markers beside a corner stay outside it
       // (interpolateCornersCharuco's own refinement window reaches them).
       cv::cornerSubPix(images[camera], found, cv::Size(3, 3), cv::Size(-1, -1),
                        cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-3));
-      const std::vector<cv::Point2d> truth_corners = TruthCorners(corners, view, camera);
       for (size_t i = 0; i < ids.size(); ++i) {
         const cv::Point2d f(found[i].x, found[i].y);
         EXPECT_LT(cv::norm(f - truth_corners.at(ids[i])), 0.3)
