@@ -37,13 +37,15 @@ TEST_F(ExpressionSolverTest, RecoversContractionsOfTheLinearModel) {
   ASSERT_TRUE(all.solve.ok()) << all.solve.message;
   EXPECT_LT((all.solve.contractions - truth).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_LT(all.solve.residual_rms_mm, 1e-8);
-  // A few markers unseen and their displacements garbage: they must be dropped.
-  for (int m : {3, 17, 30}) {
+  // A few markers unseen and their displacements garbage: they must be dropped. (Not the outer
+  // brow markers: frontalis_outer moves little else, and without one the solve is anchored.)
+  for (int m : {3, 30, 44}) {
     seen[m] = false;
     displacements[m] = Eigen::Vector3d(50, -50, 50);
   }
   const ExpressionFrame some = solver.Solve(displacements, {seen.get(), size_t(markers)}, {});
   ASSERT_TRUE(some.solve.ok());
+  EXPECT_FALSE(some.solve.anchored) << "every muscle is still determined";
   EXPECT_LT((some.solve.contractions - truth).cwiseAbs().maxCoeff(), 1e-8);
   // The full vector holds the solve, and NaN for the eyelids when no ratio is known.
   ASSERT_EQ(some.contractions.size(), ContractionCount(model_->muscles));
