@@ -72,6 +72,7 @@ MuscleSolve MuscleSolver::Solve(const Eigen::VectorXd& displacements_mm,
                                               " markers");
   }
   MuscleSolve result;
+  result.determined.assign(contractions(), true);
   BoundedLeastSquaresSummary summary;
   if (marker_seen.empty()) {
     result.markers_seen = markers();
@@ -83,6 +84,14 @@ MuscleSolve MuscleSolver::Solve(const Eigen::VectorXd& displacements_mm,
       for (int axis = 0; axis < 3; ++axis) row_weights[3 * i + axis] = marker_seen[i] ? 1 : 0;
     }
     summary = solver_.Solve(displacements_mm, row_weights, previous_contractions);
+    // 20% of the norm: 4% of the squared norm.
+    const Eigen::MatrixXd& basis = solver_.design();
+    for (int j = 0; j < contractions(); ++j) {
+      double seen_norm2 = 0;
+      for (int r = 0; r < solver_.rows(); ++r)
+        seen_norm2 += row_weights[r] * basis(r, j) * basis(r, j);
+      result.determined[j] = seen_norm2 >= 0.04 * basis.col(j).squaredNorm();
+    }
     if (summary.status == BoundedLeastSquaresStatus::kRankDeficient && result.markers_seen > 0) {
       // Some muscles move no seen marker (a side of the face out of view): they are held near
       // the previous frame's contractions (else the neutral 0) by the anchor rows, the others

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "facecap/face/bounded_least_squares.h"
 
@@ -34,6 +35,9 @@ struct MuscleSolve {
   // The seen markers did not determine every muscle: those they do not were held near the
   // previous frame's contractions (see MuscleSolver::Solve).
   bool anchored = false;
+  // Per contraction: whether the seen markers determine it, i.e. carry at least 20% of the
+  // displacement (by norm) that it gives all markers. All true when every marker is seen.
+  std::vector<bool> determined;
 
   bool ok() const { return status == BoundedLeastSquaresStatus::kSolved; }
 };

@@ -124,6 +124,7 @@ TEST(MuscleSolver, HoldsTheMusclesNoSeenMarkerDeterminesAtTheirPreviousValues) {
   for (int j = 0; j < 19; ++j) {
     bool determined = false;
     for (int i = 0; i < 50; ++i) determined |= seen[i] && !basis.block<3, 1>(3 * i, j).isZero();
+    EXPECT_EQ(solve.determined[j], determined) << "muscle " << j;
     if (!determined) {
       ++held;
       EXPECT_NEAR(solve.contractions(j), previous[j], 1e-9) << "muscle " << j;

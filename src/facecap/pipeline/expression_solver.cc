@@ -96,7 +96,11 @@ ExpressionFrame ExpressionSolver::Solve(std::span<const Eigen::Vector3d> displac
   frame.contractions = Eigen::VectorXd::Constant(static_cast<int>(contraction_names_.size()),
                                                  std::numeric_limits<double>::quiet_NaN());
   if (frame.solve.ok()) {
-    frame.contractions.head(frame.solve.contractions.size()) = frame.solve.contractions;
+    // A muscle the markers in view do not determine was only held at its previous value: it is
+    // reported unknown (NaN), not as a measurement.
+    for (int j = 0; j < frame.solve.contractions.size(); ++j) {
+      if (frame.solve.determined[j]) frame.contractions[j] = frame.solve.contractions[j];
+    }
   }
   for (int eye = 0; eye < 2; ++eye) {
     if (eye_ratios[eye]) frame.contractions[eyelid_[eye]] = EyelidClosure(eye, *eye_ratios[eye]);

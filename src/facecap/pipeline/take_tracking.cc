@@ -110,8 +110,8 @@ void WriteFramesCsv(const fs::path& path, const Rig& rig,
                     const std::vector<FrameSetResult>& results) {
   std::vector<std::string> header = {"frame", "time_s"};
   for (const Camera& camera : rig.cameras) header.push_back("detections_" + camera.name);
-  for (const char* column :
-       {"points3d", "reproj_rms_px", "case", "match_count", "fit_residual_mm", "full_frame"}) {
+  for (const char* column : {"points3d", "reproj_rms_px", "case", "match_count", "fit_residual_mm",
+                             "full_frame", "note"}) {
     header.push_back(column);
   }
   CsvWriter writer(path, header);
@@ -129,6 +129,8 @@ void WriteFramesCsv(const fs::path& path, const Rig& rig,
     row.emplace_back(result.solved ? result.expression.solve.residual_rms_mm
                                    : std::numeric_limits<double>::quiet_NaN());
     row.emplace_back(result.full_frame);
+    // Why a frame was discarded, or which cases failed before one served.
+    row.emplace_back(result.tracked.message);
     writer.AddRow(row);
   }
   writer.Close();

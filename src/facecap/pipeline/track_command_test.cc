@@ -8,10 +8,12 @@
 #include <unistd.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -162,20 +164,25 @@ TEST_F(TrackCommandTest, PoseAndMusclesAgreeWithTruth) {
   const CsvTable muscles = ReadCsv(Result() / "muscles.csv");
   const CsvTable truth_muscles = ReadCsv(Take() / "truth" / "muscles.csv");
   double sum_squares = 0;
-  int count = 0;
+  int count = 0, values = 0;
   for (size_t r = 0; r < muscles.rows.size(); ++r) {
     const size_t t = static_cast<size_t>(muscles.Integer(r, 0));
     for (size_t c = 2; c < truth_muscles.header.size(); ++c) {
       const std::string& name = truth_muscles.header[c];
       if (name == "mouth_open" || name.rfind("eyelid_", 0) == 0) continue;
-      const double error =
-          muscles.Number(r, muscles.Column(name)) - truth_muscles.Number(t, static_cast<int>(c));
+      ++values;
+      const double value = muscles.Number(r, muscles.Column(name));
+      if (!std::isfinite(value)) continue;  // Unknown: no marker in view determines it.
+      const double error = value - truth_muscles.Number(t, static_cast<int>(c));
       sum_squares += error * error;
       ++count;
     }
   }
   ASSERT_GT(count, 0);
-  EXPECT_LT(std::sqrt(sum_squares / count), 0.25);
+  EXPECT_GT(count, 0.7 * values) << "most contractions are determined";
+  EXPECT_LT(std::sqrt(sum_squares / count), 0.15);
+  std::cout << "muscle RMS " << std::sqrt(sum_squares / count) << " over " << count << " of "
+            << values << " values\n";
 }
 
 TEST_F(TrackCommandTest, C3dReadsBackAsTheCsv) {

@@ -54,6 +54,9 @@ void TrackerOptions::Check() const {
   if (!(min_match_fraction > 0 && min_match_fraction <= 1)) {
     throw BadInput(where + ": min_match_fraction", "must be in (0, 1]");
   }
+  if (max_extrapolated_frames < 0) {
+    throw BadInput(where + ": max_extrapolated_frames", "must be >= 0");
+  }
   if (min_rigid_matches < 3) throw BadInput(where + ": min_rigid_matches", "must be >= 3");
   if (!(max_rigid_rms_mm > 0)) throw BadInput(where + ": max_rigid_rms_mm", "must be > 0");
   if (!(rigid_outlier_mm > 0)) throw BadInput(where + ": rigid_outlier_mm", "must be > 0");
@@ -127,7 +130,10 @@ Tracker::Prediction Tracker::Predict(int frame) const {
          history_[size - run].frame - history_[size - run - 1].frame == 1) {
     ++run;
   }
-  const double horizon_s = (frame - history_.back().frame) * options_.motion.cycle_time_s;
+  const int frames_since = frame - history_.back().frame;
+  const double horizon_s = frames_since <= options_.max_extrapolated_frames
+                               ? frames_since * options_.motion.cycle_time_s
+                               : 0.0;
   std::vector<Rigid3> poses;
   for (int k = size - run; k < size; ++k) poses.push_back(history_[k].rig_from_face);
   Prediction prediction;
@@ -221,9 +227,9 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
   result.time_s = time_s;
   result.point_count = points;
   result.markers.resize(markers);
-  result.match_threshold =
-      std::max(options_.min_rigid_matches,
-               static_cast<int>(std::ceil(options_.min_match_fraction * markers)));
+  result.match_threshold = std::max(
+      options_.min_rigid_matches,
+      static_cast<int>(std::ceil(options_.min_match_fraction * std::min(markers, points))));
   const Prediction prediction = Predict(frame);
 
   // Horn's method on the matched rigid markers, dropping the worst while it lies off the fit by

@@ -93,8 +93,15 @@ struct TrackerOptions {
 
   // The neighbourhood of a prediction in which a point is taken as its marker (mm).
   double match_radius_mm = 4.0;
-  // The match-count threshold, as a share of the template's markers.
+  // The match-count threshold, as a share of the template's markers or of the frame's points,
+  // whichever is fewer: a turned head shows only part of the face to two cameras (the standard
+  // take reconstructs 27 of 48 markers at 35 deg of yaw), and what it shows must still match.
   double min_match_fraction = 0.5;
+  // Eq. 2 extrapolates the motion over at most this many frames since the last labelled one;
+  // after a longer run of discarded frames the prediction is the last good state itself
+  // (issue 8: tracking goes on from the last good state), not that motion carried on for a
+  // second, which would leave the rigid template nowhere near the face for Cases 2 and 3.
+  int max_extrapolated_frames = 3;
   // A case is accepted only with this many matched rigid markers whose Horn fit has at most
   // max_rigid_rms_mm RMS residual; a rigid match off by more than rigid_outlier_mm from the
   // fit is dropped as a wrong match.
