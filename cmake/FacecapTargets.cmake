@@ -40,8 +40,14 @@ function(facecap_test layer name)
   target_link_libraries(${target} PRIVATE facecap_${layer} ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   facecap_target_defaults(${target})
   add_test(NAME ${layer}/${name} COMMAND ${target})
+  # Each test's own TMPDIR (std::filesystem::temp_directory_path honours it), so that the
+  # folders tests write there never meet those of another test or of another build's run at
+  # the same time.
+  set(test_tmp ${CMAKE_BINARY_DIR}/test-tmp/${target})
+  file(MAKE_DIRECTORY ${test_tmp})
   set_tests_properties(${layer}/${name} PROPERTIES
-    ENVIRONMENT "FACECAP_SOURCE_DIR=${PROJECT_SOURCE_DIR};FACECAP_BINARY=$<TARGET_FILE:facecap>")
+    ENVIRONMENT
+    "FACECAP_SOURCE_DIR=${PROJECT_SOURCE_DIR};FACECAP_BINARY=$<TARGET_FILE:facecap>;TMPDIR=${test_tmp}")
   if(ARG_USES_BROWSER)
     set_tests_properties(${layer}/${name} PROPERTIES RESOURCE_LOCK chromium)
   endif()
