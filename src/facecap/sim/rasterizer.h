@@ -9,10 +9,10 @@
 //
 // Per pass: depth buffer (inverse depth), back faces culled with the geometric normal oriented
 // by the vertex normals, Gouraud-interpolated Lambert + ambient + Blinn-Phong shading
-// interpolated perspective-correctly, marker discs tested per fragment on the interpolated
-// surface point (so they come out as ellipses when slanted and are hidden by whatever lies in
-// front). Several passes with sub-pixel jitter and sub-frame times are averaged: anti-aliasing
-// and motion blur at once.
+// interpolated perspective-correctly, marker discs tested per fragment where the fragment's
+// line of sight meets the disc's plane (so they come out as ellipses when slanted and are
+// hidden by whatever lies in front). Several passes with sub-pixel jitter and sub-frame times are
+// averaged: anti-aliasing and motion blur at once.
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -103,7 +103,7 @@ class Rasterizer {
     Eigen::Vector3f point_in_cam;
     Eigen::Vector3f normal_in_cam;
     float radiance = 0;  // Shaded skin radiance, DN.
-    float light = 0;     // Light arriving (DN for albedo 1): shades the discs.
+    float light = 0;     // Light arriving (DN for albedo 1): shades the matte discs.
     float specular = 0;  // Specular radiance, DN (also on the matte discs).
     float x = 0, y = 0, inverse_depth = 0;
     bool in_front = false;
