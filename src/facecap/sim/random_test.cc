@@ -13,7 +13,9 @@ TEST(SimRandomTest, SameSeedSameSequence) {
   for (int i = 0; i < 100; ++i) {
     const double value = a.Normal();
     EXPECT_EQ(value, b.Normal());
-    if (i == 0) EXPECT_NE(value, c.Normal());
+    if (i == 0) {
+      EXPECT_NE(value, c.Normal());
+    }
   }
 }
 
