@@ -2,13 +2,13 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <numbers>
 #include <tuple>
 
+#include "facecap/calib/rig_accuracy.h"
 #include "facecap/calib/synthetic_board_views.h"
 #include "facecap/camera/standard_rigs.h"
 #include "facecap/util/error.h"
@@ -18,116 +18,29 @@ namespace {
 
 constexpr double kNoisePx = 0.1;
 
-// Issue 6's accuracy figures, measured against the truth rig.
-struct Accuracy {
-  double focal_relative = 0;         // max |f - f_true| / f_true over fx, fy and cameras
-  double principal_point_px = 0;     // max |c - c_true|
-  double lens_px = 0;                // max ModelDifferencePx in each camera's own frame
-  double model_px = 0;               // max ModelDifferencePx through the whole rig
-  double baseline_mm = 0;            // max |baseline - true baseline| over camera pairs
-  double relative_rotation_deg = 0;  // max angle of R_est R_true^T (cam_from_rig; cam 0 = I)
-};
-
-// Pixels of a 17 x 13 grid over the whole image, corners included.
-std::vector<Eigen::Vector2d> ImageGrid(const Camera& camera) {
-  std::vector<Eigen::Vector2d> pixels;
-  for (int row = 0; row <= 12; ++row) {
-    for (int col = 0; col <= 16; ++col) {
-      pixels.emplace_back(col * (camera.image_width - 1) / 16.0,
-                          row * (camera.image_height - 1) / 12.0);
-    }
-  }
-  return pixels;
-}
-
-// "A ray projected through the estimate and through truth": every grid pixel is back-projected
-// with the truth camera to a working depth of 800 mm and projected with the estimate; the worst
-// distance to the pixel. With `estimate_from_truth_rig`, through the whole rig: the point goes
-// into the rig frame and through the estimated camera's pose. Without it, in the camera's own
-// frame (the lens alone), where the principal point's error shows in full: a narrow lens
-// (f = 1200 px for 640 px, 30 deg) cannot tell a principal point shift from a small turn of the
-// camera, so the lens alone is known only to about the principal point's accuracy.
-double ModelDifferencePx(const Camera& truth, const Camera& estimate,
-                         const Rigid3* estimate_from_truth_rig) {
-  double worst = 0;
-  for (const Eigen::Vector2d& pixel : ImageGrid(truth)) {
-    const Eigen::Vector3d ray = truth.PixelToRayInCam(pixel);
-    const Eigen::Vector3d point_in_cam = ray * (800.0 / ray.z());
-    const Eigen::Vector2d projected =
-        estimate_from_truth_rig == nullptr
-            ? estimate.ProjectFromCam(point_in_cam)
-            : *estimate.Project(*estimate_from_truth_rig *
-                                (truth.cam_from_rig.Inverse() * point_in_cam));
-    worst = std::max(worst, (projected - pixel).norm());
-  }
-  return worst;
-}
-
-// The rig frame is camera 0's frame, so it inherits camera 0's principal point / rotation
-// ambiguity: the two rigs are compared after the rotation about the rig origin that best maps
-// the truth rig's viewing rays onto the estimate's (Kabsch), the gauge freedom of any
-// calibration. Distances, relative rotations and reprojections do not depend on it.
-Rigid3 EstimateFromTruthRig(const Rig& truth, const Rig& estimate) {
-  Eigen::Matrix3d correlation = Eigen::Matrix3d::Zero();
-  for (int c = 0; c < truth.size(); ++c) {
-    for (const Eigen::Vector2d& pixel : ImageGrid(truth.cameras[c])) {
-      correlation += estimate.cameras[c].PixelToRayInRig(pixel) *
-                     truth.cameras[c].PixelToRayInRig(pixel).transpose();
-    }
-  }
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(correlation,
-                                              Eigen::ComputeFullU | Eigen::ComputeFullV);
-  return Rigid3(Eigen::Matrix3d(svd.matrixU() * svd.matrixV().transpose()),
-                Eigen::Vector3d::Zero());
-}
-
-Accuracy MeasureAccuracy(const Rig& truth, const Rig& estimate) {
-  Accuracy accuracy;
-  const Rigid3 estimate_from_truth_rig = EstimateFromTruthRig(truth, estimate);
-  for (int c = 0; c < truth.size(); ++c) {
-    const Camera& t = truth.cameras[c];
-    const Camera& e = estimate.cameras[c];
-    accuracy.focal_relative = std::max(
-        {accuracy.focal_relative, std::abs(e.fx - t.fx) / t.fx, std::abs(e.fy - t.fy) / t.fy});
-    accuracy.principal_point_px =
-        std::max(accuracy.principal_point_px, Eigen::Vector2d(e.cx - t.cx, e.cy - t.cy).norm());
-    accuracy.lens_px = std::max(accuracy.lens_px, ModelDifferencePx(t, e, nullptr));
-    accuracy.model_px =
-        std::max(accuracy.model_px, ModelDifferencePx(t, e, &estimate_from_truth_rig));
-    const Eigen::Matrix3d difference =
-        e.cam_from_rig.rotation * t.cam_from_rig.rotation.transpose();
-    const double angle = std::acos(std::clamp(0.5 * (difference.trace() - 1.0), -1.0, 1.0));
-    accuracy.relative_rotation_deg =
-        std::max(accuracy.relative_rotation_deg, angle * 180.0 / std::numbers::pi);
-    for (int d = c + 1; d < truth.size(); ++d) {
-      accuracy.baseline_mm = std::max(accuracy.baseline_mm,
-                                      std::abs(estimate.BaselineMm(c, d) - truth.BaselineMm(c, d)));
-    }
-  }
-  return accuracy;
-}
-
-Accuracy PrintAccuracy(const Rig& truth, const RigCalibration& calibration,
-                       const std::string& label) {
-  const Accuracy accuracy = MeasureAccuracy(truth, calibration.rig);
-  std::cout << label << ": focal " << 100 * accuracy.focal_relative << " %, principal point "
-            << accuracy.principal_point_px << " px, model " << accuracy.model_px
-            << " px (lens alone " << accuracy.lens_px << " px), baseline " << accuracy.baseline_mm
-            << " mm, rotation " << accuracy.relative_rotation_deg << " deg, rms "
-            << calibration.rms_px << " px, adjustment " << calibration.bundle_adjustment.seconds
-            << " s (" << calibration.bundle_adjustment.iterations << " iterations)\n";
+// Issue 6's accuracy figures against the truth rig (rig_accuracy.h), printed.
+RigAccuracy PrintAccuracy(const Rig& truth, const RigCalibration& calibration,
+                          const std::string& label) {
+  const RigAccuracy accuracy = MeasureRigAccuracy(truth, calibration.rig);
+  std::cout << label << ": focal " << accuracy.MaxFocalErrorPercent() << " %, principal point "
+            << accuracy.MaxPrincipalPointPx() << " px, model " << accuracy.MaxModelPx()
+            << " px (lens alone " << accuracy.MaxLensPx() << " px), baseline "
+            << accuracy.MaxBaselineMm() << " mm, rotation " << accuracy.MaxRelativeRotationDeg()
+            << " deg, rms " << calibration.rms_px << " px, adjustment "
+            << calibration.bundle_adjustment.seconds << " s ("
+            << calibration.bundle_adjustment.iterations << " iterations)\n";
   EXPECT_TRUE(calibration.bundle_adjustment.converged) << calibration.bundle_adjustment.message;
   return accuracy;
 }
 
 void ExpectIssueSixAccuracy(const Rig& truth, const RigCalibration& calibration,
                             const std::string& label) {
-  const Accuracy accuracy = PrintAccuracy(truth, calibration, label);
-  EXPECT_LT(accuracy.focal_relative, 0.002);
-  EXPECT_LT(accuracy.principal_point_px, 1.5);
-  EXPECT_LT(accuracy.model_px, 0.3);
-  EXPECT_LT(accuracy.baseline_mm, 0.2);
-  EXPECT_LT(accuracy.relative_rotation_deg, 0.05);
+  const RigAccuracy accuracy = PrintAccuracy(truth, calibration, label);
+  EXPECT_LT(accuracy.MaxFocalErrorPercent(), 0.2);
+  EXPECT_LT(accuracy.MaxPrincipalPointPx(), 1.5);
+  EXPECT_LT(accuracy.MaxModelPx(), 0.3);
+  EXPECT_LT(accuracy.MaxBaselineMm(), 0.2);
+  EXPECT_LT(accuracy.MaxRelativeRotationDeg(), 0.05);
   EXPECT_LE(calibration.rms_px, 0.15);
 }
 
@@ -213,13 +126,13 @@ TEST(RigCalibrationTest, FullCheckerboardViews) {
   const testing::SyntheticBoardViews views = testing::MakeSyntheticBoardViews(
       truth, board, StandardRigTargetInRig(truth), 24, kNoisePx, board.CornerCount(), 1);
   const RigCalibration calibration = CalibrateRig(board, views.cameras);
-  const Accuracy accuracy = PrintAccuracy(truth, calibration, "checkerboard 9x6");
-  EXPECT_LT(accuracy.focal_relative, 0.002);
-  EXPECT_LT(accuracy.baseline_mm, 0.2);
+  const RigAccuracy accuracy = PrintAccuracy(truth, calibration, "checkerboard 9x6");
+  EXPECT_LT(accuracy.MaxFocalErrorPercent(), 0.2);
+  EXPECT_LT(accuracy.MaxBaselineMm(), 0.2);
   EXPECT_LE(calibration.rms_px, 0.15);
-  EXPECT_LT(accuracy.principal_point_px, 3.0);
-  EXPECT_LT(accuracy.relative_rotation_deg, 0.15);
-  EXPECT_LT(accuracy.model_px, 1.5);
+  EXPECT_LT(accuracy.MaxPrincipalPointPx(), 3.0);
+  EXPECT_LT(accuracy.MaxRelativeRotationDeg(), 0.15);
+  EXPECT_LT(accuracy.MaxModelPx(), 1.5);
   for (const CameraCalibrationResult& camera : calibration.cameras) {
     EXPECT_EQ(camera.corners_used, 24 * 54) << camera.name;
   }
