@@ -458,11 +458,9 @@ void WriteFaceTake(const Rig& rig, const Performer& performer, const FaceTakeOpt
     for (int c = 0; c < rig.size(); ++c) {
       for (size_t m = 0; m < markers.size(); ++m) {
         const double fraction = truth.visible_fraction[c][m];
-        const DiscVisibility seen{fraction, truth.centre_px[c][m], true,
-                                  truth.view_angle_deg[c][m]};
-        visibility_csv.AddRow({frame, c, markers[m].name, seen.visible(), fraction,
-                               truth.centre_px[c][m].x(), truth.centre_px[c][m].y(),
-                               truth.view_angle_deg[c][m]});
+        visibility_csv.AddRow(
+            {frame, c, markers[m].name, IsVisible(fraction, truth.view_angle_deg[c][m]), fraction,
+             truth.centre_px[c][m].x(), truth.centre_px[c][m].y(), truth.view_angle_deg[c][m]});
       }
     }
     const Eigen::Vector3d rotation = truth.rig_from_face.RotationVector();

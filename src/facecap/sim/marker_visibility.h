@@ -18,6 +18,10 @@ namespace facecap {
 constexpr double kMaxVisibleViewAngleDeg = 70;
 constexpr double kMinVisibleFraction = 0.5;
 
+constexpr bool IsVisible(double visible_fraction, double view_angle_deg) {
+  return visible_fraction >= kMinVisibleFraction && view_angle_deg <= kMaxVisibleViewAngleDeg;
+}
+
 struct DiscVisibility {
   double visible_fraction = 0;  // 0..1, share of the disc's area seen.
   Eigen::Vector2d centre_px = Eigen::Vector2d::Constant(std::nan(""));  // With distortion.
@@ -25,10 +29,6 @@ struct DiscVisibility {
   // Angle between the disc's normal and the line of sight from its centre to the camera: 0 face
   // on, 90 edge on; the disc's image is cos(angle) as wide as it is long.
   double view_angle_deg = 90;
-
-  bool visible() const {
-    return visible_fraction >= kMinVisibleFraction && view_angle_deg <= kMaxVisibleViewAngleDeg;
-  }
 };
 
 // `rasterizer` must hold the depth of the scene the disc lies in (its last pass, unjittered) for
