@@ -138,6 +138,7 @@ function frameTheFace() {
 }
 
 let last = null;
+let framesPlayed = 0;
 function tick(now) {
   if (playing) {
     if (last !== null) {
@@ -145,6 +146,10 @@ function tick(now) {
       if (advance > 0) {
         showFrame((currentFrame + advance) % Math.max(frameCount, 1));
         last = now;
+        // Frames played since the page opened: a slow machine may skip a whole loop of the
+        // take between two animation frames, so the slider alone cannot show that play moved.
+        framesPlayed += advance;
+        document.body.dataset.framesPlayed = String(framesPlayed);
       }
     } else {
       last = now;
