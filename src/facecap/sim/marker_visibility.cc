@@ -30,6 +30,8 @@ DiscVisibility MeasureDiscVisibility(const Rasterizer& rasterizer,
   result.view_angle_deg =
       std::acos(std::clamp(normal.dot((camera_centre - centre_in_rig).normalized()), -1.0, 1.0)) *
       180 / std::numbers::pi;
+  const Eigen::Vector3d centre_in_cam = camera.cam_from_rig * centre_in_rig;
+  const Eigen::Vector3d normal_in_cam = camera.cam_from_rig.rotation * normal;
   int seen = 0;
   for (int ring = 0; ring < kRings; ++ring) {
     // Ring radii at the middle of equal-area annuli: every sample stands for the same area.
@@ -38,25 +40,25 @@ DiscVisibility MeasureDiscVisibility(const Rasterizer& rasterizer,
       const double angle = 2 * std::numbers::pi * (k + 0.5 * (ring % 2)) / kPerRing;
       const Eigen::Vector3d point =
           centre_in_rig + rho * (std::cos(angle) * e1 + std::sin(angle) * e2);
-      const Eigen::Vector3d to_camera = camera_centre - point;
-      const double facing = normal.dot(to_camera.normalized());
-      if (facing <= 0) continue;  // The disc is turned away.
+      if (normal.dot((camera_centre - point).normalized()) <= 0) continue;  // Turned away.
       const Eigen::Vector3d point_in_cam = camera.cam_from_rig * point;
       if (point_in_cam.z() <= 0) continue;
       const Eigen::Vector2d pixel = camera.ProjectFromCam(point_in_cam);
       const int x = static_cast<int>(std::lround(pixel.x()));
       const int y = static_cast<int>(std::lround(pixel.y()));
       if (x < 0 || y < 0 || x >= camera.image_width || y >= camera.image_height) continue;
+      // The rasterizer's own rule (rasterizer.h): the disc shows only on a surface fragment, where
+      // the line of sight through the pixel meets the disc's plane at most kDiscSinkMm behind
+      // that fragment. So a sample over a hole in the mesh, or under skin that bulges over the
+      // flat disc (an eyelid's fold), is not seen, as it is not drawn.
       const float inverse_depth = rasterizer.InverseDepthAt(x, y);
-      if (inverse_depth > 0) {
-        // The surface drawn at this pixel must not lie in front of the point. The tolerance
-        // covers the depth change across half a pixel on a slanted surface (pixel footprint
-        // times the slope, capped) plus the flat disc's distance from the curved skin.
-        const double footprint_mm = point_in_cam.z() / camera.fx;
-        const double slope = std::min(std::sqrt(1 - facing * facing) / facing, 6.0);
-        const double tolerance_mm = 1.5 + 1.5 * footprint_mm * slope;
-        if (1.0 / inverse_depth < point_in_cam.z() - tolerance_mm) continue;
-      }
+      if (inverse_depth <= 0) continue;
+      const Eigen::Vector3d ray = camera.PixelToRayInCam(Eigen::Vector2d(x, y));
+      const Eigen::Vector3d fragment = ray * (1.0 / (inverse_depth * ray.z()));
+      const double facing = fragment.dot(normal_in_cam);
+      if (facing >= 0) continue;
+      const double t = centre_in_cam.dot(normal_in_cam) / facing;
+      if ((t - 1) * fragment.z() > Rasterizer::kDiscSinkMm) continue;
       ++seen;
     }
   }
