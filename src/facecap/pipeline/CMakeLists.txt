@@ -2,7 +2,7 @@ facecap_library(pipeline
   SOURCES expression_solver.cc parallel_for.cc frame_set_processor.cc
           output_folder.cc result_files.cc evaluation.cc take_tracking.cc marker_solve.cc
           standard_take.cc pipeline_speed.cc
-  DEPS facecap_track facecap_sim facecap_recon facecap_detect facecap_render facecap_io
+  DEPS facecap_track facecap_sim facecap_recon facecap_recon_io facecap_detect facecap_render facecap_io
        facecap_face Threads::Threads nlohmann_json::nlohmann_json)
 facecap_test(pipeline track_command_test USES_BROWSER USES_GL)
 facecap_test(pipeline bad_input_test USES_GL)

@@ -39,6 +39,7 @@ FrameSetProcessor::FrameSetProcessor(const Rig& rig, const FaceModel& model,
       parallel_(std::min<int>(options.threads, static_cast<int>(rig.cameras.size()))) {
   for (size_t c = 0; c < rig.cameras.size(); ++c) detectors_.emplace_back(options.detector);
   pixels_.resize(rig.cameras.size());
+  detections_.resize(rig.cameras.size());
   windows_.resize(rig.cameras.size());
 }
 
@@ -77,6 +78,7 @@ void FrameSetProcessor::DetectAll(std::span<const cv::Mat> images,
     for (const MarkerDetection& detection : result.detections) {
       pixels_[c].emplace_back(detection.x_px, detection.y_px);
     }
+    if (options_.keep_details) detections_[c] = std::move(result.detections);
   });
   times_.detect_s += SecondsSince(start);
 }
@@ -98,8 +100,8 @@ void FrameSetProcessor::Reconstruct(FrameSetResult* result) {
     result->detections_per_camera.push_back(static_cast<int>(pixels.size()));
   }
   if (options_.keep_details) {
-    result->detections = pixels_;
-    result->point_details = reconstruction_.points;
+    result->detections = detections_;
+    result->reconstruction = reconstruction_;
   }
   times_.reconstruct_s += SecondsSince(start);
 }

@@ -70,9 +70,10 @@ struct FrameSetResult {
   TrackedFrame tracked;
   ExpressionFrame expression;  // Solved when tracked.labelled and not discarded.
   bool solved = false;
-  // keep_details only: detections (distorted pixels) per camera and the 3-D points.
-  std::vector<std::vector<Eigen::Vector2d>> detections;
-  std::vector<ReconstructedPoint> point_details;
+  // keep_details only: every camera's detections (distorted pixels) and the frame's
+  // reconstruction (its 3-D points and the views of each).
+  std::vector<std::vector<MarkerDetection>> detections;
+  FrameReconstruction reconstruction;
 };
 
 class FrameSetProcessor {
@@ -104,6 +105,7 @@ class FrameSetProcessor {
   StageTimes times_;
   // Per frame, reused.
   std::vector<std::vector<Eigen::Vector2d>> pixels_;
+  std::vector<std::vector<MarkerDetection>> detections_;  // keep_details only.
   std::vector<std::vector<SearchWindow>> windows_;
   FrameReconstruction reconstruction_;
   std::vector<Eigen::Vector3d> points_in_rig_;

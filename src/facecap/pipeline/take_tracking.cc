@@ -19,6 +19,7 @@
 #include "facecap/pipeline/evaluation.h"
 #include "facecap/pipeline/output_folder.h"
 #include "facecap/pipeline/result_files.h"
+#include "facecap/recon/reconstruction_csv.h"
 #include "facecap/render/face_video.h"
 #include "facecap/render/mesh_renderer.h"
 #include "facecap/track/tracking_output.h"
@@ -136,26 +137,17 @@ void WriteFramesCsv(const fs::path& path, const Rig& rig,
   writer.Close();
 }
 
-// --debug: every detection and 3-D point, streamed as the frames go.
+// --debug: every detection and 3-D point, streamed as the frames go (recon/reconstruction_csv.h).
 class DebugTables {
  public:
   explicit DebugTables(const OutputFolder& folder)
-      : detections_(folder / "detections.csv", {"frame", "camera", "x_px", "y_px"}),
-        points_(folder / "points3d.csv",
-                {"frame", "point", "x_mm", "y_mm", "z_mm", "reprojection_rms_px", "views"}) {}
+      : detections_(folder / "detections.csv"), points_(folder / "points3d.csv") {}
 
-  void Add(const Rig& rig, const FrameSetResult& result) {
+  void Add(const FrameSetResult& result) {
     for (size_t c = 0; c < result.detections.size(); ++c) {
-      for (const Eigen::Vector2d& pixel : result.detections[c]) {
-        detections_.AddRow({result.frame, rig.cameras[c].name, pixel.x(), pixel.y()});
-      }
+      detections_.AddImage(result.frame, static_cast<int>(c), result.detections[c]);
     }
-    for (size_t p = 0; p < result.point_details.size(); ++p) {
-      const ReconstructedPoint& point = result.point_details[p];
-      points_.AddRow({result.frame, static_cast<int>(p), point.position_in_rig.x(),
-                      point.position_in_rig.y(), point.position_in_rig.z(),
-                      point.reprojection_rms_px, point.view_count});
-    }
+    points_.AddFrame(result.frame, result.reconstruction);
   }
   void Close() {
     detections_.Close();
@@ -163,8 +155,8 @@ class DebugTables {
   }
 
  private:
-  CsvWriter detections_;
-  CsvWriter points_;
+  DetectionsCsvWriter detections_;
+  Points3dCsvWriter points_;
 };
 
 }  // namespace
@@ -245,9 +237,9 @@ nlohmann::ordered_json TrackTake(const fs::path& take, const fs::path& out,
       video->Write(images[0], result.tracked, frame);
       video_s += SecondsSince(start);
     }
-    if (debug) debug->Add(rig, result);
+    if (debug) debug->Add(result);
     result.detections.clear();
-    result.point_details.clear();
+    result.reconstruction = {};
     // Why tracking has not started yet, once, so that a take that never labels says why.
     if (!result.tracked.labelled && !result.tracked.discarded && f == 0) {
       notes.push_back("frame 0 not labelled: " + result.tracked.message);

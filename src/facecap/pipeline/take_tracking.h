@@ -16,8 +16,7 @@
 //                  RMS, fps (the take's), frame_sets_per_s, errors against truth/ when present
 //   layout.yaml    the layout tracked
 //   face.glb, face.mp4, report.html, viewer.html
-//   with --debug:  detections.csv (frame,camera,x_px,y_px) and points3d.csv
-//                  (frame,point,x_mm,y_mm,z_mm,reprojection_rms_px,views)
+//   with --debug:  detections.csv and points3d.csv (recon/reconstruction_csv.h)
 //
 // All outputs are written into a staging folder moved into place at the end (output_folder.h):
 // a failed run leaves no result folder that looks complete.

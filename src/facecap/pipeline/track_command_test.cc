@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +17,9 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "facecap/face/face_model.h"
 #include "facecap/geometry/rotation.h"
@@ -48,7 +52,7 @@ class TrackCommandTest : public ::testing::Test {
     fs::create_directories(*dir_);
     WriteStandardTake(DefaultFaceModel(), *dir_ / "take", kFrames, /*show_progress=*/false);
     exit_code_ = RunCommand(Binary() + " track " + (*dir_ / "take").string() + " --out " +
-                            (*dir_ / "result").string());
+                            (*dir_ / "result").string() + " --debug");
   }
   static void TearDownTestSuite() {
     fs::remove_all(*dir_);
@@ -108,6 +112,64 @@ TEST_F(TrackCommandTest, WritesEveryOutput) {
   const CsvTable frames = ReadCsv(Result() / "frames.csv");
   EXPECT_EQ(frames.rows.size(), static_cast<size_t>(kFrames));
   EXPECT_TRUE(frames.HasColumn("detections_cam0") || frames.header.size() >= 9);
+}
+
+// --debug's tables (issue 7 item 4) tell the same story as frames.csv: as many detections per
+// camera and points per frame, each point seen by two or more of the rig's cameras, and the
+// frame's reprojection RMS over its points.
+TEST_F(TrackCommandTest, DebugTablesAgreeWithFramesCsv) {
+  ASSERT_EQ(exit_code_, 0);
+  const CsvTable frames = ReadCsv(Result() / "frames.csv");
+  const CsvTable detections = ReadCsv(Result() / "detections.csv");
+  const CsvTable points = ReadCsv(Result() / "points3d.csv");
+  EXPECT_EQ(detections.header,
+            (std::vector<std::string>{"frame", "camera", "x_px", "y_px", "area_px", "roundness"}));
+  EXPECT_EQ(points.header, (std::vector<std::string>{"frame", "point", "x_mm", "y_mm", "z_mm",
+                                                     "cameras", "reproj_px"}));
+  constexpr int kCameras = 3;
+  std::map<std::pair<int64_t, int64_t>, int> detections_per_image;
+  for (size_t r = 0; r < detections.rows.size(); ++r) {
+    const int64_t camera = detections.Integer(r, detections.Column("camera"));
+    ASSERT_GE(camera, 0);
+    ASSERT_LT(camera, kCameras);
+    EXPECT_GE(detections.Integer(r, detections.Column("area_px")), 5);
+    const double roundness = detections.Number(r, detections.Column("roundness"));
+    EXPECT_GT(roundness, 0);
+    EXPECT_LE(roundness, 1);
+    ++detections_per_image[{detections.Integer(r, detections.Column("frame")), camera}];
+  }
+  std::map<int64_t, int> points_per_frame;
+  std::map<int64_t, double> squares_per_frame;
+  for (size_t r = 0; r < points.rows.size(); ++r) {
+    const int64_t frame = points.Integer(r, points.Column("frame"));
+    const std::string& cameras = points.Text(r, points.Column("cameras"));
+    // "0;2", "0;1;2": increasing camera indices, at least two.
+    std::vector<int> list;
+    std::stringstream stream(cameras);
+    for (std::string item; std::getline(stream, item, ';');) list.push_back(std::stoi(item));
+    EXPECT_GE(list.size(), 2u) << "frame " << frame << ": " << cameras;
+    EXPECT_TRUE(std::is_sorted(list.begin(), list.end())) << cameras;
+    EXPECT_LT(list.back(), kCameras) << cameras;
+    const double reprojection_px = points.Number(r, points.Column("reproj_px"));
+    EXPECT_EQ(points.Integer(r, points.Column("point")), points_per_frame[frame]);
+    ++points_per_frame[frame];
+    squares_per_frame[frame] += reprojection_px * reprojection_px;
+  }
+  for (size_t r = 0; r < frames.rows.size(); ++r) {
+    const int64_t frame = frames.Integer(r, frames.Column("frame"));
+    for (int c = 0; c < kCameras; ++c) {
+      const int found = detections_per_image[{frame, c}];
+      EXPECT_EQ(found, frames.Integer(r, frames.Column("detections_cam" + std::to_string(c))))
+          << "frame " << frame << " camera " << c;
+    }
+    const int count = points_per_frame[frame];
+    ASSERT_EQ(count, frames.Integer(r, frames.Column("points3d"))) << "frame " << frame;
+    if (count > 0) {
+      EXPECT_NEAR(std::sqrt(squares_per_frame[frame] / count),
+                  frames.Number(r, frames.Column("reproj_rms_px")), 1e-9)
+          << "frame " << frame;
+    }
+  }
 }
 
 TEST_F(TrackCommandTest, MarkersAgreeWithTruth) {
