@@ -24,9 +24,21 @@ void AssignmentIcpOptions::Check() const {
 std::vector<int> AssignToPredictions(std::span<const Eigen::Vector3d> predictions_in_rig,
                                      std::span<const Eigen::Vector3d> points_in_rig, double gate_mm,
                                      const std::vector<char>& active,
-                                     const std::vector<char>& taken) {
+                                     const std::vector<char>& taken,
+                                     std::span<const Eigen::Vector3d> alternatives_in_rig) {
   const int markers = static_cast<int>(predictions_in_rig.size());
   const int points = static_cast<int>(points_in_rig.size());
+  if (!alternatives_in_rig.empty() && static_cast<int>(alternatives_in_rig.size()) != markers) {
+    throw BadInput("marker assignment: alternatives_in_rig",
+                   std::to_string(alternatives_in_rig.size()) + " alternatives for " +
+                       std::to_string(markers) + " markers",
+                   "give one per marker, or none");
+  }
+  const auto squared_distance = [&](int m, int p) {
+    const double to_prediction = (predictions_in_rig[m] - points_in_rig[p]).squaredNorm();
+    if (alternatives_in_rig.empty()) return to_prediction;
+    return std::min(to_prediction, (alternatives_in_rig[m] - points_in_rig[p]).squaredNorm());
+  };
   // Only markers and points with some partner within the gate enter the assignment: the
   // problem splits, and the Hungarian method runs on a few dozen rows at most.
   const double gate_squared = gate_mm * gate_mm;
@@ -37,7 +49,7 @@ std::vector<int> AssignToPredictions(std::span<const Eigen::Vector3d> prediction
     bool has_partner = false;
     for (int p = 0; p < points; ++p) {
       if (!taken.empty() && taken[p]) continue;
-      if ((predictions_in_rig[m] - points_in_rig[p]).squaredNorm() <= gate_squared) {
+      if (squared_distance(m, p) <= gate_squared) {
         has_partner = true;
         if (column_of_point[p] < 0) {
           column_of_point[p] = static_cast<int>(columns.size());
@@ -52,7 +64,7 @@ std::vector<int> AssignToPredictions(std::span<const Eigen::Vector3d> prediction
   Eigen::MatrixXd cost(rows.size(), columns.size());
   for (size_t r = 0; r < rows.size(); ++r) {
     for (size_t c = 0; c < columns.size(); ++c) {
-      cost(r, c) = (predictions_in_rig[rows[r]] - points_in_rig[columns[c]]).squaredNorm();
+      cost(r, c) = squared_distance(rows[r], columns[c]);
     }
   }
   const std::vector<int> column_of_row = SolveGatedAssignment(cost, gate_squared);

@@ -49,10 +49,12 @@ AssignmentIcpResult RegisterByAssignment(std::span<const Eigen::Vector3d> positi
 // Gated one-to-one assignment of predicted marker positions to points: point_of_marker[m] is the
 // point within gate_mm of predictions_in_rig[m] that the minimum total squared distance gives it,
 // or -1. Markers marked false in `active` (when given) are left unassigned, points marked true
-// in `taken` (when given) are not used.
+// in `taken` (when given) are not used. With `alternatives_in_rig` (one per marker, when given)
+// a marker has two predictions and a point's distance is to the nearer of them.
 std::vector<int> AssignToPredictions(std::span<const Eigen::Vector3d> predictions_in_rig,
                                      std::span<const Eigen::Vector3d> points_in_rig, double gate_mm,
                                      const std::vector<char>& active = {},
-                                     const std::vector<char>& taken = {});
+                                     const std::vector<char>& taken = {},
+                                     std::span<const Eigen::Vector3d> alternatives_in_rig = {});
 
 }  // namespace facecap

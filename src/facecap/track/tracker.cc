@@ -168,6 +168,16 @@ Tracker::Prediction Tracker::Predict(int frame) const {
         last_displacement_in_face_[m] +
         (count > 0 ? Eigen::Vector3d(neighbour_motion / count) : Eigen::Vector3d::Zero());
   }
+  // Eq. 2's finite differences carry a marker's measurement noise into the prediction 3.2 times
+  // over (x + v + a/2 from three positions): one position 1 mm off, as a lid marker merged with
+  // the lit lid beside it gives, puts the prediction 3 mm off, nearer a spurious point than the
+  // marker's own. So a marker is also looked for where it was (in the face frame, under the
+  // predicted head pose): a point near either hypothesis may be its own. Moving markers are near
+  // the first, still ones near the second.
+  prediction.held_displacement_in_face = prediction.displacement_in_face;
+  for (int m = 0; m < layout_.size(); ++m) {
+    if (seen[m]) prediction.held_displacement_in_face[m] = *history_.back().displacement_in_face[m];
+  }
   return prediction;
 }
 
@@ -267,8 +277,10 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     CaseOutcome outcome;
     const std::vector<Eigen::Vector3d> predictions =
         PredictInRig(rig_from_face, neutral_in_face_, prediction.displacement_in_face);
+    const std::vector<Eigen::Vector3d> held =
+        PredictInRig(rig_from_face, neutral_in_face_, prediction.held_displacement_in_face);
     outcome.point_of_marker =
-        AssignToPredictions(predictions, points_in_rig, options_.match_radius_mm);
+        AssignToPredictions(predictions, points_in_rig, options_.match_radius_mm, {}, {}, held);
     outcome.match_count = static_cast<int>(std::count_if(outcome.point_of_marker.begin(),
                                                          outcome.point_of_marker.end(),
                                                          [](int p) { return p >= 0; }));
@@ -374,7 +386,8 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     for (int m = 0; m < markers; ++m) active[m] = point_of_marker[m] < 0 ? 1 : 0;
     const std::vector<int> rematched = AssignToPredictions(
         PredictInRig(fit.q_from_p, neutral_in_face_, prediction.displacement_in_face),
-        points_in_rig, options_.match_radius_mm, active, taken);
+        points_in_rig, options_.match_radius_mm, active, taken,
+        PredictInRig(fit.q_from_p, neutral_in_face_, prediction.held_displacement_in_face));
     bool rigid_added = false;
     for (int m = 0; m < markers; ++m) {
       if (rematched[m] < 0) continue;

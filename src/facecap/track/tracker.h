@@ -214,7 +214,10 @@ class Tracker {
   };
   struct Prediction {
     Rigid3 rig_from_face;
-    std::vector<Eigen::Vector3d> displacement_in_face;
+    std::vector<Eigen::Vector3d> displacement_in_face;  // Eq. 2.
+    // Each marker's displacement in the last labelled frame: the second hypothesis of the match
+    // (see Predict).
+    std::vector<Eigen::Vector3d> held_displacement_in_face;
   };
 
   Prediction Predict(int frame) const;
