@@ -61,22 +61,30 @@ std::vector<int> SolveMinCostAssignment(const Eigen::MatrixXd& cost) {
 }
 
 std::vector<int> SolveGatedAssignment(const Eigen::MatrixXd& cost, double gate_cost) {
+  return SolveGatedAssignment(cost, std::vector<double>(cost.rows(), gate_cost));
+}
+
+std::vector<int> SolveGatedAssignment(const Eigen::MatrixXd& cost,
+                                      std::span<const double> gate_cost_of_row) {
   const int rows = static_cast<int>(cost.rows());
   const int columns = static_cast<int>(cost.cols());
   if (rows == 0) return {};
-  // One private "unassigned" column per row at the gate cost; forbidden pairs cost more than
+  // One private "unassigned" column per row at its gate cost; forbidden pairs cost more than
   // leaving every row unassigned, so they are never chosen.
-  const double forbidden = gate_cost * (rows + 1) + 1.0;
+  double forbidden = 1.0;
+  for (const double gate : gate_cost_of_row) forbidden += gate;
   Eigen::MatrixXd extended = Eigen::MatrixXd::Constant(rows, columns + rows, forbidden);
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < columns; ++c) {
-      if (cost(r, c) <= gate_cost) extended(r, c) = cost(r, c);
+      if (cost(r, c) <= gate_cost_of_row[r]) extended(r, c) = cost(r, c);
     }
-    extended(r, columns + r) = gate_cost;
+    extended(r, columns + r) = gate_cost_of_row[r];
   }
   std::vector<int> column_of_row = SolveMinCostAssignment(extended);
   for (int r = 0; r < rows; ++r) {
-    if (column_of_row[r] >= columns || cost(r, column_of_row[r]) > gate_cost) column_of_row[r] = -1;
+    if (column_of_row[r] >= columns || cost(r, column_of_row[r]) > gate_cost_of_row[r]) {
+      column_of_row[r] = -1;
+    }
   }
   return column_of_row;
 }

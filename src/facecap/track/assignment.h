@@ -5,6 +5,7 @@
 // marker when predictions cross; the minimum-cost assignment over all pairs cannot.
 
 #include <Eigen/Core>
+#include <span>
 #include <vector>
 
 namespace facecap {
@@ -19,5 +20,8 @@ std::vector<int> SolveMinCostAssignment(const Eigen::MatrixXd& cost);
 // unassigned (-1); the total cost, with gate_cost for every unassigned row, is minimal. Costs
 // above the gate (or infinite) mark forbidden pairs. Any rows and columns counts.
 std::vector<int> SolveGatedAssignment(const Eigen::MatrixXd& cost, double gate_cost);
+// The same with a gate per row (gate_cost_of_row.size() == cost.rows()).
+std::vector<int> SolveGatedAssignment(const Eigen::MatrixXd& cost,
+                                      std::span<const double> gate_cost_of_row);
 
 }  // namespace facecap

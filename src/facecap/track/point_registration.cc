@@ -24,25 +24,39 @@ void AssignmentIcpOptions::Check() const {
 std::vector<int> AssignToPredictions(std::span<const Eigen::Vector3d> predictions_in_rig,
                                      std::span<const Eigen::Vector3d> points_in_rig, double gate_mm,
                                      const std::vector<char>& active,
+                                     const std::vector<char>& taken) {
+  return AssignToPredictions(predictions_in_rig, points_in_rig, gate_mm, active, taken, {});
+}
+
+std::vector<int> AssignToPredictions(std::span<const Eigen::Vector3d> predictions_in_rig,
+                                     std::span<const Eigen::Vector3d> points_in_rig, double gate_mm,
+                                     const std::vector<char>& active,
                                      const std::vector<char>& taken,
-                                     std::span<const Eigen::Vector3d> alternatives_in_rig) {
+                                     const ExpectedClutter& clutter) {
   const int markers = static_cast<int>(predictions_in_rig.size());
   const int points = static_cast<int>(points_in_rig.size());
-  if (!alternatives_in_rig.empty() && static_cast<int>(alternatives_in_rig.size()) != markers) {
+  const std::span<const Eigen::Vector3d> alternatives = clutter.alternatives_in_rig;
+  if (!alternatives.empty() && static_cast<int>(alternatives.size()) != markers) {
     throw BadInput("marker assignment: alternatives_in_rig",
-                   std::to_string(alternatives_in_rig.size()) + " alternatives for " +
+                   std::to_string(alternatives.size()) + " alternatives for " +
                        std::to_string(markers) + " markers",
                    "give one per marker, or none");
   }
-  const auto squared_distance = [&](int m, int p) {
-    const double to_prediction = (predictions_in_rig[m] - points_in_rig[p]).squaredNorm();
-    if (alternatives_in_rig.empty()) return to_prediction;
-    return std::min(to_prediction, (alternatives_in_rig[m] - points_in_rig[p]).squaredNorm());
+  // Row r < markers is marker r, row markers + d distractor d.
+  const auto squared_distance = [&](int r, int p) {
+    if (r >= markers)
+      return (clutter.distractors_in_rig[r - markers] - points_in_rig[p]).squaredNorm();
+    const double to_prediction = (predictions_in_rig[r] - points_in_rig[p]).squaredNorm();
+    if (alternatives.empty()) return to_prediction;
+    return std::min(to_prediction, (alternatives[r] - points_in_rig[p]).squaredNorm());
   };
   // Only markers and points with some partner within the gate enter the assignment: the
-  // problem splits, and the Hungarian method runs on a few dozen rows at most.
+  // problem splits, and the Hungarian method runs on a few dozen rows at most. Distractors
+  // enter where they compete for those points.
   const double gate_squared = gate_mm * gate_mm;
+  const double distractor_gate_squared = clutter.distractor_gate_mm * clutter.distractor_gate_mm;
   std::vector<int> rows, columns;
+  std::vector<double> gates;
   std::vector<int> column_of_point(points, -1);
   for (int m = 0; m < markers; ++m) {
     if (!active.empty() && !active[m]) continue;
@@ -57,19 +71,32 @@ std::vector<int> AssignToPredictions(std::span<const Eigen::Vector3d> prediction
         }
       }
     }
-    if (has_partner) rows.push_back(m);
+    if (has_partner) {
+      rows.push_back(m);
+      gates.push_back(gate_squared);
+    }
   }
   std::vector<int> point_of_marker(markers, -1);
   if (rows.empty()) return point_of_marker;
+  for (int d = 0; d < static_cast<int>(clutter.distractors_in_rig.size()); ++d) {
+    for (const int p : columns) {
+      if (squared_distance(markers + d, p) <= distractor_gate_squared) {
+        rows.push_back(markers + d);
+        gates.push_back(distractor_gate_squared);
+        break;
+      }
+    }
+  }
   Eigen::MatrixXd cost(rows.size(), columns.size());
   for (size_t r = 0; r < rows.size(); ++r) {
     for (size_t c = 0; c < columns.size(); ++c) {
       cost(r, c) = squared_distance(rows[r], columns[c]);
     }
   }
-  const std::vector<int> column_of_row = SolveGatedAssignment(cost, gate_squared);
+  const std::vector<int> column_of_row = SolveGatedAssignment(cost, gates);
   for (size_t r = 0; r < rows.size(); ++r) {
-    if (column_of_row[r] >= 0) point_of_marker[rows[r]] = columns[column_of_row[r]];
+    if (rows[r] < markers && column_of_row[r] >= 0)
+      point_of_marker[rows[r]] = columns[column_of_row[r]];
   }
   return point_of_marker;
 }

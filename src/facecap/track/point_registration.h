@@ -49,12 +49,27 @@ AssignmentIcpResult RegisterByAssignment(std::span<const Eigen::Vector3d> positi
 // Gated one-to-one assignment of predicted marker positions to points: point_of_marker[m] is the
 // point within gate_mm of predictions_in_rig[m] that the minimum total squared distance gives it,
 // or -1. Markers marked false in `active` (when given) are left unassigned, points marked true
-// in `taken` (when given) are not used. With `alternatives_in_rig` (one per marker, when given)
-// a marker has two predictions and a point's distance is to the nearer of them.
+// in `taken` (when given) are not used.
 std::vector<int> AssignToPredictions(std::span<const Eigen::Vector3d> predictions_in_rig,
                                      std::span<const Eigen::Vector3d> points_in_rig, double gate_mm,
                                      const std::vector<char>& active = {},
-                                     const std::vector<char>& taken = {},
-                                     std::span<const Eigen::Vector3d> alternatives_in_rig = {});
+                                     const std::vector<char>& taken = {});
+
+// What the tracker expects besides the markers' predictions (tracker.h).
+struct ExpectedClutter {
+  // One per marker, or empty: a second prediction; a point's distance to a marker is to the
+  // nearer of its two predictions.
+  std::span<const Eigen::Vector3d> alternatives_in_rig;
+  // Where spurious points are expected: each may take one point within distractor_gate_mm, in
+  // the same assignment, so that a marker takes a spurious point only when its own is not
+  // nearer. Distractors' own assignments are not returned.
+  std::span<const Eigen::Vector3d> distractors_in_rig;
+  double distractor_gate_mm = 0;
+};
+std::vector<int> AssignToPredictions(std::span<const Eigen::Vector3d> predictions_in_rig,
+                                     std::span<const Eigen::Vector3d> points_in_rig, double gate_mm,
+                                     const std::vector<char>& active,
+                                     const std::vector<char>& taken,
+                                     const ExpectedClutter& clutter);
 
 }  // namespace facecap

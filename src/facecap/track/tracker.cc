@@ -51,6 +51,9 @@ void TrackerOptions::Check() const {
   eye_status.Check();
   const std::string where = "tracker options";
   if (!(match_radius_mm > 0)) throw BadInput(where + ": match_radius_mm", "must be > 0");
+  if (!(distractor_radius_mm >= 0 && distractor_radius_mm < match_radius_mm)) {
+    throw BadInput(where + ": distractor_radius_mm", "must be in [0, match_radius_mm) (0: off)");
+  }
   if (!(min_match_fraction > 0 && min_match_fraction <= 1)) {
     throw BadInput(where + ": min_match_fraction", "must be in (0, 1]");
   }
@@ -178,6 +181,7 @@ Tracker::Prediction Tracker::Predict(int frame) const {
   for (int m = 0; m < layout_.size(); ++m) {
     if (seen[m]) prediction.held_displacement_in_face[m] = *history_.back().displacement_in_face[m];
   }
+  prediction.distractors_in_face = distractors_in_face_;
   return prediction;
 }
 
@@ -273,14 +277,24 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     return fit;
   };
 
+  // The second hypothesis of every marker and the last frame's distractors, under a pose.
+  std::vector<Eigen::Vector3d> held_in_rig, distractors_in_rig;
+  const auto clutter_under = [&](const Rigid3& rig_from_face) {
+    held_in_rig =
+        PredictInRig(rig_from_face, neutral_in_face_, prediction.held_displacement_in_face);
+    distractors_in_rig.clear();
+    for (const Eigen::Vector3d& distractor : prediction.distractors_in_face) {
+      distractors_in_rig.push_back(rig_from_face * distractor);
+    }
+    return ExpectedClutter{held_in_rig, distractors_in_rig, options_.distractor_radius_mm};
+  };
+
   const auto match_under = [&](const Rigid3& rig_from_face) {
     CaseOutcome outcome;
     const std::vector<Eigen::Vector3d> predictions =
         PredictInRig(rig_from_face, neutral_in_face_, prediction.displacement_in_face);
-    const std::vector<Eigen::Vector3d> held =
-        PredictInRig(rig_from_face, neutral_in_face_, prediction.held_displacement_in_face);
-    outcome.point_of_marker =
-        AssignToPredictions(predictions, points_in_rig, options_.match_radius_mm, {}, {}, held);
+    outcome.point_of_marker = AssignToPredictions(
+        predictions, points_in_rig, options_.match_radius_mm, {}, {}, clutter_under(rig_from_face));
     outcome.match_count = static_cast<int>(std::count_if(outcome.point_of_marker.begin(),
                                                          outcome.point_of_marker.end(),
                                                          [](int p) { return p >= 0; }));
@@ -386,8 +400,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     for (int m = 0; m < markers; ++m) active[m] = point_of_marker[m] < 0 ? 1 : 0;
     const std::vector<int> rematched = AssignToPredictions(
         PredictInRig(fit.q_from_p, neutral_in_face_, prediction.displacement_in_face),
-        points_in_rig, options_.match_radius_mm, active, taken,
-        PredictInRig(fit.q_from_p, neutral_in_face_, prediction.held_displacement_in_face));
+        points_in_rig, options_.match_radius_mm, active, taken, clutter_under(fit.q_from_p));
     bool rigid_added = false;
     for (int m = 0; m < markers; ++m) {
       if (rematched[m] < 0) continue;
@@ -547,6 +560,13 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
                                    lower.position_in_rig, options_.eye_status);
     }
   }
+  std::vector<char> claimed(points, 0);
+  for (const TrackedMarker& marker : result.markers) {
+    if (marker.point >= 0) claimed[marker.point] = 1;
+  }
+  for (int p = 0; p < points; ++p) {
+    if (!claimed[p]) result.distractors_in_face.push_back(face_from_rig * points_in_rig[p]);
+  }
   return result;
 }
 
@@ -576,6 +596,7 @@ void Tracker::Commit(const TrackedFrame& result) {
   summary_.recoveries["eye"] +=
       (result.eye_recovered[0] ? 1 : 0) + (result.eye_recovered[1] ? 1 : 0);
   summary_.recoveries["mouth"] += result.mouth_recovered ? 1 : 0;
+  distractors_in_face_ = result.distractors_in_face;
   GoodFrame good;
   good.frame = result.frame;
   good.rig_from_face = result.rig_from_face;

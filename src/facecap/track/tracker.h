@@ -93,6 +93,11 @@ struct TrackerOptions {
 
   // The neighbourhood of a prediction in which a point is taken as its marker (mm).
   double match_radius_mm = 4.0;
+  // A point within this distance of where a point no marker took lay in the last labelled frame
+  // (face frame, under the frame's pose) may be taken as that distractor again, in the same
+  // one-to-one assignment as the markers: a marker then takes a spurious point only when its
+  // own is not nearer its prediction by the difference of the two gates.
+  double distractor_radius_mm = 2.0;
   // The match-count threshold, as a share of the template's markers or of the frame's points,
   // whichever is fewer: a turned head shows only part of the face to two cameras (the standard
   // take reconstructs 27 of 48 markers at 35 deg of yaw), and what it shows must still match.
@@ -152,6 +157,9 @@ struct TrackedFrame {
   // Recovery events: an eye (0 left, 1 right) or the mouth that had markers recovered.
   std::array<bool, 2> eye_recovered = {false, false};
   bool mouth_recovered = false;
+  // The points no marker took, in the face frame: spurious points (a lit eyelid or lip seen by
+  // two cameras, a wrong correspondence) that the next frame's matching expects again.
+  std::vector<Eigen::Vector3d> distractors_in_face;
 
   int CountState(TrackedMarkerState state) const;
 };
@@ -218,6 +226,7 @@ class Tracker {
     // Each marker's displacement in the last labelled frame: the second hypothesis of the match
     // (see Predict).
     std::vector<Eigen::Vector3d> held_displacement_in_face;
+    std::vector<Eigen::Vector3d> distractors_in_face;  // Of the last labelled frame.
   };
 
   Prediction Predict(int frame) const;
@@ -238,8 +247,9 @@ class Tracker {
 
   int initial_frame_ = -1;
   int last_frame_ = -1;
-  std::optional<TrackingCase> last_case_;  // nullopt: the last frame was not labelled.
-  std::deque<GoodFrame> history_;          // The last three labelled frames, oldest first.
+  std::optional<TrackingCase> last_case_;             // nullopt: the last frame was not labelled.
+  std::vector<Eigen::Vector3d> distractors_in_face_;  // Of the last labelled frame.
+  std::deque<GoodFrame> history_;  // The last three labelled frames, oldest first.
   // Per marker: its displacement when last seen, the prediction for a marker lost for longer
   // than the history holds.
   std::vector<Eigen::Vector3d> last_displacement_in_face_;
