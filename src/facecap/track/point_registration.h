@@ -55,4 +55,21 @@ std::vector<int> AssignToPredictions(std::span<const Eigen::Vector3d> prediction
                                      const std::vector<char>& active = {},
                                      const std::vector<char>& taken = {});
 
+// What the tracker expects besides the markers' predictions (tracker.h).
+struct ExpectedClutter {
+  // One per marker, or empty: a second prediction; a point's distance to a marker is to the
+  // nearer of its two predictions.
+  std::span<const Eigen::Vector3d> alternatives_in_rig;
+  // Where spurious points are expected: each may take one point within distractor_gate_mm, in
+  // the same assignment, so that a marker takes a spurious point only when its own is not
+  // nearer. Distractors' own assignments are not returned.
+  std::span<const Eigen::Vector3d> distractors_in_rig;
+  double distractor_gate_mm = 0;
+};
+std::vector<int> AssignToPredictions(std::span<const Eigen::Vector3d> predictions_in_rig,
+                                     std::span<const Eigen::Vector3d> points_in_rig, double gate_mm,
+                                     const std::vector<char>& active,
+                                     const std::vector<char>& taken,
+                                     const ExpectedClutter& clutter);
+
 }  // namespace facecap
