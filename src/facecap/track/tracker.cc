@@ -37,6 +37,7 @@ constexpr int kNeighbours = 4;
 void RecoveryOptions::Check() const {
   const std::string where = "recovery options";
   if (!(candidate_radius_mm > 0)) throw BadInput(where + ": candidate_radius_mm", "must be > 0");
+  if (!(canthus_radius_mm > 0)) throw BadInput(where + ": canthus_radius_mm", "must be > 0");
   if (max_candidates < 2) throw BadInput(where + ": max_candidates", "must be >= 2");
   mouth.Check();
 }
@@ -429,14 +430,14 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
   };
   // Unmatched points within the candidate radius of any of `lost` markers' predictions, nearest
   // first, at most max_candidates.
-  const auto candidates_near = [&](const std::vector<int>& lost) {
+  const auto candidates_near = [&](const std::vector<int>& lost, double radius_mm) {
     std::vector<std::pair<double, int>> near;
     for (int p = 0; p < points; ++p) {
       if (taken[p]) continue;
       const Eigen::Vector3d in_face = face_from_rig * points_in_rig[p];
-      double nearest = options_.recovery.candidate_radius_mm;
+      double nearest = radius_mm;
       for (const int m : lost) nearest = std::min(nearest, (in_face - expected_in_face(m)).norm());
-      if (nearest < options_.recovery.candidate_radius_mm) near.push_back({nearest, p});
+      if (nearest < radius_mm) near.push_back({nearest, p});
     }
     std::sort(near.begin(), near.end());
     if (static_cast<int>(near.size()) > options_.recovery.max_candidates) {
@@ -458,10 +459,10 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     if (!eyes_[e]) continue;
     const EyeMarkers& eye = *eyes_[e];
     // The canthi move little and are found first: a lost canthus takes the nearest unmatched
-    // point within the candidate radius of its prediction.
+    // point within the canthus radius of its prediction.
     for (const int canthus : {eye.inner_canthus, eye.outer_canthus}) {
       if (point_of_marker[canthus] >= 0) continue;
-      const std::vector<int> near = candidates_near({canthus});
+      const std::vector<int> near = candidates_near({canthus}, options_.recovery.canthus_radius_mm);
       if (!near.empty()) {
         recover(canthus, near.front());
         result.eye_recovered[e] = true;
@@ -478,7 +479,8 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     for (const int p : {upper, lower}) {
       if (p >= 0) candidate_points.push_back(p);
     }
-    for (const int p : candidates_near({eye.upper_lid, eye.lower_lid}))
+    for (const int p :
+         candidates_near({eye.upper_lid, eye.lower_lid}, options_.recovery.candidate_radius_mm))
       candidate_points.push_back(p);
     std::vector<Eigen::Vector2d> candidates;
     for (const int p : candidate_points) candidates.push_back(in_plane(p));
@@ -521,7 +523,8 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       }
     }
     const std::vector<int> candidate_points =
-        lost.empty() ? std::vector<int>{} : candidates_near(lost);
+        lost.empty() ? std::vector<int>{}
+                     : candidates_near(lost, options_.recovery.candidate_radius_mm);
     if (!candidate_points.empty()) {
       std::vector<Eigen::Vector2d> candidates;
       for (const int p : candidate_points) candidates.push_back(in_plane(p));

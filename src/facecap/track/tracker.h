@@ -65,6 +65,10 @@ struct RecoveryOptions {
   // distance of the marker's predicted position (mm): wide enough for a blink or a mouth that
   // moves faster than Eq. 2 predicts, narrow enough to keep the neighbouring markers out.
   double candidate_radius_mm = 9.0;
+  // A lost eye corner takes the nearest unmatched point only this near its prediction: the
+  // canthi move little (a blink or a squint moves them 1-3 mm), and a spurious point a few
+  // millimetres off (a lit fold of the lid) must not become the corner; one missing is better.
+  double canthus_radius_mm = 5.0;
   // At most this many candidates, nearest first, per eye or mouth.
   int max_candidates = 8;
   MouthSearchOptions mouth;  // Its orientation is set from the template's neutral hexagon.
