@@ -13,7 +13,7 @@
 //   head_pose.csv   frame,time_s,rx,ry,rz,tx_mm,ty_mm,tz_mm      (rig_from_face)
 //   muscles.csv     frame,time_s,<muscle names...>,mouth_open,eyelid_left,eyelid_right
 //   eyes.csv        frame,time_s,left_status,right_status,left_ratio,right_ratio
-//   events.csv      frame,event,detail
+//   events.csv      frame,event,detail (stress: "teeth" for each run of frames camera 0 sees them)
 //   rig.yaml        the rig rendered
 //
 // Image formation per frame and camera: `passes` passes spread over the exposure with sub-pixel
@@ -84,7 +84,8 @@ class FaceTakeRenderer {
   FrameTruth Render(int frame);
 
   const Performance& performance() const;
-  // Events of the stress preset's props (occluder, dark camera) on top of the performance's.
+  // Events of the stress preset's props (occluder, dark camera, and the teeth seen by camera 0 in
+  // the frames rendered so far) on top of the performance's.
   std::vector<PerformanceEvent> Events() const;
 
  private:
