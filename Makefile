@@ -33,11 +33,13 @@ test: build
 bench: build
 	cmake --build $(BUILD_DIR) --target run_benchmarks
 
-# The unit tests under AddressSanitizer and UndefinedBehaviorSanitizer (CI runs this). -O1 with
-# line tables only (-g1): reports still name file and line, and the build takes far less time.
+# The unit tests under AddressSanitizer and UndefinedBehaviorSanitizer (CI runs this). Line tables
+# only (-g1): reports still name file and line, and the build takes less time. -O2 as the release
+# build: at -O1 Eigen's aligned_malloc stays out of line and the linker may take libceres's copy,
+# whose free does not match (a heap-buffer-overflow report in Eigen, not in facecap).
 asan-test: deps
 	@cmake -S . -B $(ASAN_BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
 	  -DFACECAP_BUILD_TESTS=ON -DFACECAP_BUILD_BENCH=OFF -DFACECAP_SANITIZE=ON >/dev/null
 	@cmake --build $(ASAN_BUILD_DIR) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
