@@ -35,8 +35,8 @@ bench: build
 
 # The unit tests under AddressSanitizer and UndefinedBehaviorSanitizer (CI runs this). Line tables
 # only (-g1): reports still name file and line, and the build takes less time. -O2 as the release
-# build: at -O1 Eigen's aligned_malloc stays out of line and the linker may take libceres's copy,
-# whose free does not match (a heap-buffer-overflow report in Eigen, not in facecap).
+# build: at -O1 an out-of-line copy of Eigen's aligned_malloc took the plain-malloc path while the
+# inlined aligned_free took the handmade one, and AddressSanitizer stopped on that mismatch.
 asan-test: deps
 	@cmake -S . -B $(ASAN_BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
