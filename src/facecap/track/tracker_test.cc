@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -255,6 +256,91 @@ TakeScript StressScript(const MarkerTemplate& layout) {
   };
   script.seed = 11;
   return script;
+}
+
+// A marker that speeds up to 5 mm a frame and stops dead: Eq. 2 carries the motion on by more
+// than a frame's travel, beyond the match radius of 4 mm; the marker is found where it last was
+// (the second hypothesis) instead of going missing for a frame.
+TEST(TrackerTest, AMarkerThatStopsDeadIsFoundWhereItLastWas) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  const int cheek = layout.IndexOf("cheek_middle_left");
+  ASSERT_GE(cheek, 0);
+  Tracker tracker(layout, Options());
+  TakeScript script;
+  // 0, 1, 3, 6, 10, 15 mm over frames 8-13 (constant acceleration, which Eq. 2 follows), then
+  // still.
+  constexpr int kStop = 14;
+  script.extra_displacement = [&](int m, int f) {
+    const int k = std::clamp(f - 8, 0, kStop - 1 - 8);
+    return Eigen::Vector3d(0, m == cheek ? 0.5 * k * (k + 1) : 0.0, 0);
+  };
+  const TakeResult take = RunTake(tracker, script, 20);
+  ExpectAllLabelsRight(take);
+  for (int f = 0; f < 20; ++f) {
+    EXPECT_EQ(take.frames[f].markers[cheek].state, TrackedMarkerState::kMeasured) << "frame " << f;
+  }
+}
+
+// A spurious point that stays 3.5 mm from a cheek marker (a lit fold beside it), and one frame in
+// which the marker is measured 1.5 mm towards it: Eq. 2 then predicts the marker nearer the
+// spurious point than its own. The spurious point, left over in the frames before, is expected
+// again as a distractor and keeps it; the marker keeps its own point.
+TEST(TrackerTest, ASpuriousPointBesideAMarkerStaysADistractor) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  const int cheek = layout.IndexOf("cheek_middle_left");
+  ASSERT_GE(cheek, 0);
+  const Eigen::Vector3d toward_spurious_in_face = Eigen::Vector3d::UnitX();
+  constexpr int kSpike = 10;
+  TakeScript script;
+  script.extra_displacement = [&](int m, int f) {
+    return (m == cheek && f == kSpike ? 1.5 : 0.0) * toward_spurious_in_face;
+  };
+  const auto run = [&](double distractor_radius_mm) {
+    TrackerOptions options = Options();
+    options.distractor_radius_mm = distractor_radius_mm;
+    Tracker tracker(layout, options);
+    int wrong = 0;
+    for (int f = 0; f < 20; ++f) {
+      ScriptedFrame frame = MakeScriptedFrame(layout, script, f);
+      frame.points_in_rig.push_back(frame.rig_from_face * (layout.markers[cheek].neutral_in_face +
+                                                           3.5 * toward_spurious_in_face));
+      frame.marker_of_point.push_back(-1);
+      const TrackedFrame result = tracker.Track(f, f / kFps, frame.points_in_rig);
+      const TrackedMarker& marker = result.markers[cheek];
+      if (marker.valid() && frame.marker_of_point[marker.point] != cheek) ++wrong;
+    }
+    return wrong;
+  };
+  EXPECT_EQ(run(2.0), 0);
+  // Without distractors the spurious point takes the marker's identity after the spike: the
+  // case this guards against.
+  EXPECT_GT(run(0.0), 0);
+}
+
+// An eye corner hidden for six frames, with a spurious point 7 mm from it: the corner is
+// reported missing, not recovered onto that point (the lids' 9 mm candidate radius would take
+// it), and is measured again when it reappears.
+TEST(TrackerTest, AHiddenEyeCornerIsNotRecoveredOntoASpuriousPointBesideIt) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  const std::optional<EyeMarkers> eye = layout.Eye(Side::kLeft);
+  ASSERT_TRUE(eye.has_value());
+  const int corner = eye->inner_canthus;
+  Tracker tracker(layout, Options());
+  TakeScript script;
+  script.hidden = [&](int m, int f) { return m == corner && f >= 10 && f < 16; };
+  for (int f = 0; f < 20; ++f) {
+    ScriptedFrame frame = MakeScriptedFrame(layout, script, f);
+    frame.points_in_rig.push_back(frame.rig_from_face * (layout.markers[corner].neutral_in_face +
+                                                         Eigen::Vector3d(0, -7.0, 0)));
+    const TrackedFrame result = tracker.Track(f, f / kFps, frame.points_in_rig);
+    const TrackedMarker& marker = result.markers[corner];
+    if (script.hidden(corner, f)) {
+      EXPECT_EQ(marker.state, TrackedMarkerState::kMissing) << "frame " << f;
+    } else {
+      EXPECT_EQ(marker.state, TrackedMarkerState::kMeasured) << "frame " << f;
+      EXPECT_LT((marker.position_in_rig - frame.truth_in_rig[corner]).norm(), 1e-9);
+    }
+  }
 }
 
 TEST(TrackerTest, IdentitiesNeverSwapOverAScriptedTakeAndGapsAreReportedMissing) {
