@@ -8,7 +8,9 @@
 // Per frame, after the initial stage has labelled a neutral frame (initial_labelling.h):
 //  Case 1: predict the head pose and every marker's displacement by Eq. 2 (motion_model.h) and
 //          match the points within match_radius_mm of the predictions, one to one (the match
-//          count is the number matched);
+//          count is the number matched). A marker is also looked for where it was in the last
+//          labelled frame (Eq. 2 multiplies a position's noise by about 3), and the points no
+//          marker took then are expected again as distractors in the same assignment;
 //  Case 2: when the match count is below the threshold, the pose from the largest congruent
 //          triangle between the template's rigid markers and the points, then match again;
 //  Case 3: when that fails too, the pose from the statistic method (refined by assignment ICP,
