@@ -12,7 +12,7 @@ std::string_view EyeStateName(EyeState state) {
     case EyeState::kOpen:
       return "open";
     case EyeState::kSemiOpen:
-      return "semi_open";
+      return "semi-open";
     case EyeState::kClosed:
       return "closed";
   }

@@ -10,7 +10,7 @@ namespace facecap {
 
 enum class EyeState { kOpen, kSemiOpen, kClosed };
 
-// "open", "semi_open", "closed": the spelling of eyes.csv.
+// "open", "semi-open", "closed": the spelling of eyes.csv, in the result and in the truth.
 std::string_view EyeStateName(EyeState state);
 
 struct EyeStatusOptions {

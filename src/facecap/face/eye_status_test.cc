@@ -30,7 +30,7 @@ TEST(ClassifyEye, FromLidPositions) {
       ClassifyEye(10.0, Eigen::Vector3d(1, 5, 2), Eigen::Vector3d(1, -1.5, 2));  // 6.5 mm.
   EXPECT_EQ(status.state, EyeState::kSemiOpen);
   EXPECT_DOUBLE_EQ(status.ratio, 0.65);
-  EXPECT_EQ(EyeStateName(status.state), "semi_open");
+  EXPECT_EQ(EyeStateName(status.state), "semi-open");
 }
 
 TEST(ClassifyEye, RejectsBadInput) {

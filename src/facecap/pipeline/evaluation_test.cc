@@ -90,7 +90,7 @@ TEST_F(EvaluationTest, EyeStatusAgreement) {
         "0,0,open,open,1,1\n1,0.1,closed,open,0.2,1\n");
   Write("result/eyes.csv",
         "frame,time_s,left_status,right_status,left_ratio,right_ratio\n"
-        "0,0,open,semi_open,1,0.7\n1,0.1,closed,unknown,0.2,nan\n");
+        "0,0,open,semi-open,1,0.7\n1,0.1,closed,unknown,0.2,nan\n");
   EXPECT_DOUBLE_EQ(Evaluate()["eyes"]["agreement_percent"].get<double>(), 50.0);
 }
 

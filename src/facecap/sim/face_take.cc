@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <string>
 
 #include "facecap/camera/rig_io.h"
+#include "facecap/face/eye_status.h"
 #include "facecap/io/csv.h"
 #include "facecap/io/frame_sink.h"
 #include "facecap/sim/marker_visibility.h"
@@ -113,12 +115,10 @@ RenderMesh DentalArch(double half_width, double y_edge, double y_root, double fr
   return mesh;
 }
 
-const char* EyeStatus(double ratio) {
-  // Paper section 5.2: open >= 0.8, semi-open in [0.6, 0.8), closed < 0.6.
+// Paper section 5.2 by face/eye_status.h, so that truth and result spell the status alike.
+std::string EyeStatusOf(double ratio) {
   if (std::isnan(ratio)) return "unknown";
-  if (ratio >= 0.8) return "open";
-  if (ratio >= 0.6) return "semi-open";
-  return "closed";
+  return std::string(EyeStateName(ClassifyEye(1.0, ratio).state));
 }
 
 }  // namespace
@@ -627,7 +627,7 @@ void WriteFaceTake(const Rig& rig, const Performer& performer, const FaceTakeOpt
       ratio[eye] = distance / neutral_distance[eye];
     }
     eyes_csv.AddRow(
-        {frame, truth.time_s, EyeStatus(ratio[0]), EyeStatus(ratio[1]), ratio[0], ratio[1]});
+        {frame, truth.time_s, EyeStatusOf(ratio[0]), EyeStatusOf(ratio[1]), ratio[0], ratio[1]});
     if (progress) progress->Update(frame + 1);
   }
   if (progress) progress->Finish();

@@ -29,7 +29,7 @@ void WriteMarkersCsv(const std::filesystem::path& path, const MarkerTemplate& la
 // cases); unlabelled and discarded frames have no row.
 void WriteHeadPoseCsv(const std::filesystem::path& path, std::span<const TrackedFrame> frames);
 
-// eyes.csv: frame,time_s,left_status,right_status,left_ratio,right_ratio (open, semi_open,
+// eyes.csv: frame,time_s,left_status,right_status,left_ratio,right_ratio (open, semi-open,
 // closed; "unknown" and nan when an eye's lids are not both labelled), labelled frames only.
 void WriteEyesCsv(const std::filesystem::path& path, std::span<const TrackedFrame> frames);
 
