@@ -174,20 +174,25 @@ nlohmann::ordered_json EvaluateMuscles(const CsvTable& result, const CsvTable& t
 
 nlohmann::ordered_json EvaluateEyes(const CsvTable& result, const CsvTable& truth) {
   const std::map<int64_t, size_t> truth_rows = RowsByFrame(truth);
-  int64_t eye_frames = 0, agree = 0;
+  int64_t eye_frames = 0, agree = 0, unknown = 0;
   const int f = result.Column("frame");
   for (size_t r = 0; r < result.rows.size(); ++r) {
     const auto it = truth_rows.find(result.Integer(r, f));
     if (it == truth_rows.end()) continue;
     for (const char* column : {"left_status", "right_status"}) {
       ++eye_frames;
-      if (result.Text(r, result.Column(column)) == truth.Text(it->second, truth.Column(column))) {
-        ++agree;
-      }
+      const std::string& status = result.Text(r, result.Column(column));
+      if (status == "unknown") ++unknown;
+      if (status == truth.Text(it->second, truth.Column(column))) ++agree;
     }
   }
+  // Unknown (a lid seen by fewer than two cameras) is reported, not guessed; a known status
+  // that disagrees is the error a user would not see.
+  const int64_t known = eye_frames - unknown;
   return {{"eye_frames", eye_frames},
-          {"agreement_percent", eye_frames == 0 ? 0.0 : 100.0 * agree / eye_frames}};
+          {"agreement_percent", eye_frames == 0 ? 0.0 : 100.0 * agree / eye_frames},
+          {"unknown_eye_frames", unknown},
+          {"agreement_where_known_percent", known == 0 ? 0.0 : 100.0 * agree / known}};
 }
 
 }  // namespace
@@ -286,6 +291,9 @@ void PrintEvaluation(const nlohmann::ordered_json& evaluation, std::ostream& out
     out << "eyes\n";
     row("status agreement", number(eyes["agreement_percent"], 2) + " % of " +
                                 std::to_string(eyes["eye_frames"].get<int64_t>()) + " eye-frames");
+    row("  where known", number(eyes["agreement_where_known_percent"], 2) + " % (" +
+                             std::to_string(eyes["unknown_eye_frames"].get<int64_t>()) +
+                             " unknown)");
   }
 }
 

@@ -8,7 +8,8 @@
 //           identity swap is a sample within the tolerance of another marker's truth instead;
 //  pose     rotation error (deg, angle of R_result^T R_truth) and translation error (mm);
 //  muscles  RMS per contraction and over the muscles; mouth opening and eyelids apart;
-//  eyes     share of eye-frames whose status agrees with truth (an unknown eye disagrees).
+//  eyes     share of eye-frames whose status agrees with truth (an unknown eye disagrees), the
+//           unknown ones, and the share among the known ones.
 // A section is left out when either side lacks its file.
 
 #include <filesystem>

@@ -91,7 +91,10 @@ TEST_F(EvaluationTest, EyeStatusAgreement) {
   Write("result/eyes.csv",
         "frame,time_s,left_status,right_status,left_ratio,right_ratio\n"
         "0,0,open,semi-open,1,0.7\n1,0.1,closed,unknown,0.2,nan\n");
-  EXPECT_DOUBLE_EQ(Evaluate()["eyes"]["agreement_percent"].get<double>(), 50.0);
+  const nlohmann::ordered_json eyes = Evaluate()["eyes"];
+  EXPECT_DOUBLE_EQ(eyes["agreement_percent"].get<double>(), 50.0);
+  EXPECT_EQ(eyes["unknown_eye_frames"].get<int64_t>(), 1);
+  EXPECT_NEAR(eyes["agreement_where_known_percent"].get<double>(), 200.0 / 3.0, 1e-12);
 }
 
 TEST_F(EvaluationTest, NothingToCompareIsBadInput) {
