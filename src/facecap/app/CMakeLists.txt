@@ -1,7 +1,8 @@
 facecap_library(app SOURCES run.cc rig_command.cc demo_command.cc detect_command.cc
                 bench_command.cc face_command.cc simulate_command.cc calibrate_command.cc
                 track_command.cc solve_command.cc evaluate_command.cc
-                DEPS facecap_pipeline facecap_sim facecap_calib facecap_camera facecap_face
+                evaluate_reconstruction_command.cc
+                DEPS facecap_pipeline facecap_recon_io facecap_sim facecap_calib facecap_camera facecap_face
                      facecap_detect facecap_detect_baseline facecap_io CLI11::CLI11
                      nlohmann_json::nlohmann_json)
 target_compile_definitions(facecap_app PRIVATE FACECAP_VERSION="${PROJECT_VERSION}")

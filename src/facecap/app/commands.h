@@ -15,6 +15,7 @@ void AddBenchCommand(CLI::App& app);
 void AddTrackCommand(CLI::App& app);
 void AddSolveCommand(CLI::App& app);
 void AddEvaluateCommand(CLI::App& app);
+void AddEvaluateReconstructionCommand(CLI::App& app);
 void AddFaceCommand(CLI::App& app);
 void AddCalibrateCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);

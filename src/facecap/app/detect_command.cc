@@ -12,6 +12,7 @@
 #include "facecap/app/commands.h"
 #include "facecap/detect/detection_accuracy.h"
 #include "facecap/detect/marker_detector.h"
+#include "facecap/detect/take_marker_detector.h"
 #include "facecap/io/csv.h"
 #include "facecap/io/take_reader.h"
 #include "facecap/util/error.h"
@@ -111,6 +112,7 @@ struct DetectCommandOptions {
   std::string threshold_mode = "fixed";
   bool close = false;
   bool either_side = false;
+  bool fixed_thresholds = false;
   std::string config;
   MarkerDetectorOptions detector;
 };
@@ -125,7 +127,7 @@ void RunDetect(DetectCommandOptions& options) {
   detector_options.close_gaps = options.close;
   detector_options.marker_side_edges = !options.either_side;
   detector_options.Check();
-  MarkerDetector detector(detector_options);
+  const bool calibrate = !options.fixed_thresholds && detector_options.weak_contrast == 0;
 
   TakeReader reader(options.take);
   std::map<std::pair<int, int>, std::vector<TruthProjection>> truth;
@@ -138,10 +140,14 @@ void RunDetect(DetectCommandOptions& options) {
   ProgressBar progress("detect", frames, "frames");
   int64_t detections = 0, capped_images = 0;
   std::map<std::string, int> warnings;
+  std::vector<TakeMarkerDetector> detectors;
+  for (int camera = 0; camera < reader.camera_count(); ++camera) {
+    detectors.emplace_back(detector_options, calibrate);
+  }
   for (int frame = 0; frame < frames; ++frame) {
     const std::vector<cv::Mat> images = reader.ReadFrameSet(frame);
     for (int camera = 0; camera < static_cast<int>(images.size()); ++camera) {
-      const MarkerDetectionResult result = detector.Detect(images[camera]);
+      const MarkerDetectionResult result = detectors[camera].Detect(images[camera]);
       for (const MarkerDetection& d : result.detections)
         csv.AddRow({frame, camera, d.x_px, d.y_px, d.area_px, d.roundness});
       if (options.evaluate) {
@@ -256,6 +262,17 @@ void AddDetectCommand(CLI::App& app) {
       ->add_option("--max-centre-grey", d.max_centre_grey,
                    "dark markers: grey at the centroid at most")
       ->capture_default_str();
+  detect
+      ->add_option("--faint-grey", d.faint_grey,
+                   "with --weak-contrast: reject a detection fainter than this grey and weaker "
+                   "than that contrast (lit skin); default: set per camera from its first frame")
+      ->capture_default_str();
+  detect
+      ->add_option("--weak-contrast", d.weak_contrast,
+                   "see --faint-grey; 0 with no --fixed-thresholds: from each camera's first frame")
+      ->capture_default_str();
+  detect->add_flag("--fixed-thresholds", options->fixed_thresholds,
+                   "no faint-and-weak rule from the first frame: the thresholds as given");
   detect
       ->add_option("--min-roundness", d.min_roundness,
                    "minor/major axis ratio of the weighted second moments, at least")

@@ -24,6 +24,7 @@ int Run(int argc, const char* const* argv, std::ostream& err) {
   AddTrackCommand(app);
   AddSolveCommand(app);
   AddEvaluateCommand(app);
+  AddEvaluateReconstructionCommand(app);
   AddFaceCommand(app);
   AddCalibrateCommand(app);
   AddSimulateCommand(app);

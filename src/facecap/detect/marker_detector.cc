@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "facecap/detect/faint_detections.h"
 #include "facecap/util/error.h"
 
 namespace facecap {
@@ -162,6 +163,9 @@ void MarkerDetectorOptions::Check() const {
   if (!(marker_side_margin >= 0 && marker_side_margin <= 255))
     throw fail("marker_side_margin", "must be in [0, 255]");
   if (!std::isfinite(min_contrast)) throw fail("min_contrast", "must be finite");
+  if (!(faint_grey >= 0 && faint_grey <= 255)) throw fail("faint_grey", "must be in [0, 255]");
+  if (!(weak_contrast >= 0) || !std::isfinite(weak_contrast))
+    throw fail("weak_contrast", "must be finite and >= 0 (0: off)");
   if (min_centre_grey < 0 || min_centre_grey > 255)
     throw fail("min_centre_grey", "must be in [0, 255]");
   if (max_centre_grey < 0 || max_centre_grey > 255)
@@ -794,7 +798,9 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
 
   const double centre_grey = Bilinear(grey, detection.x_px, detection.y_px);
   detection.contrast = sign * (centre_grey - (plane_a + plane_b * cu + plane_c * cv));
+  detection.grey = centre_grey;
   if (detection.contrast < options.min_contrast) return false;
+  if (IsFaintAndWeak(detection, options)) return false;
   if (options.polarity == MarkerPolarity::kBright && centre_grey < options.min_centre_grey)
     return false;
   if (options.polarity == MarkerPolarity::kDark && centre_grey > options.max_centre_grey)

@@ -97,6 +97,14 @@ struct MarkerDetectorOptions {
   double min_contrast = 35.0;
   int min_centre_grey = 0;
   int max_centre_grey = 255;
+  // Faint and weak together: a detection whose grey at the centroid lies on the skin's side of
+  // faint_grey (below it for bright markers, above for dark ones) and whose contrast is under
+  // weak_contrast is rejected. Lit skin (an eyelid, a lip) stands 35-60 grey levels above the
+  // skin around it, as a marker at 70 deg from face on does; but such a marker stays as bright
+  // as a marker (retro-reflection), and the lit skin is only as bright as skin. Off while
+  // weak_contrast is 0; CalibrateFaintWeak (faint_detections.h) sets both from a frame's markers.
+  double faint_grey = 0.0;
+  double weak_contrast = 0.0;
 
   // Roundness = sqrt(lambda_min / lambda_max) of the intensity-weighted second moments: 1 for a
   // disc, b/a for an ellipse (a disc seen slanted by acos(b/a)). 0.3 keeps discs up to ~72 deg.
@@ -116,6 +124,7 @@ struct MarkerDetection {
   int area_px = 0;       // Pixel count of the labelled region (ring plus filled interior).
   double roundness = 0;  // sqrt(lambda_min / lambda_max), in (0, 1].
   double contrast = 0;   // Grey at the centroid minus local background, marker's direction.
+  double grey = 0;       // Bilinear grey at the centroid.
   bool touches_image_border = false;  // Cut by the image edge: the centroid is of the part seen.
 };
 

@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <deque>
 
+#include "facecap/detect/faint_detections.h"
+
 namespace facecap {
 namespace {
 
@@ -260,7 +262,9 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
     const double centre_grey = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
                                fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
     detection.contrast = sign * (centre_grey - plane_at(plane, centroid_uv.x(), centroid_uv.y()));
+    detection.grey = centre_grey;
     if (detection.contrast < options.min_contrast) continue;
+    if (IsFaintAndWeak(detection, options)) continue;
     if (options.polarity == MarkerPolarity::kBright && centre_grey < options.min_centre_grey)
       continue;
     if (options.polarity == MarkerPolarity::kDark && centre_grey > options.max_centre_grey)

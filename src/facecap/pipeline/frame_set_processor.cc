@@ -37,7 +37,9 @@ FrameSetProcessor::FrameSetProcessor(const Rig& rig, const FaceModel& model,
       tracker_(MarkerTemplateFromFaceModel(model), options.tracker),
       solver_(model, options.solver),
       parallel_(std::min<int>(options.threads, static_cast<int>(rig.cameras.size()))) {
-  for (size_t c = 0; c < rig.cameras.size(); ++c) detectors_.emplace_back(options.detector);
+  for (size_t c = 0; c < rig.cameras.size(); ++c) {
+    detectors_.emplace_back(options.detector, options.calibrate_faint_weak);
+  }
   pixels_.resize(rig.cameras.size());
   detections_.resize(rig.cameras.size());
   windows_.resize(rig.cameras.size());

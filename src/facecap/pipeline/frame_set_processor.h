@@ -14,6 +14,7 @@
 
 #include "facecap/camera/rig.h"
 #include "facecap/detect/marker_detector.h"
+#include "facecap/detect/take_marker_detector.h"
 #include "facecap/face/face_model.h"
 #include "facecap/pipeline/expression_solver.h"
 #include "facecap/pipeline/parallel_for.h"
@@ -25,6 +26,9 @@ namespace facecap {
 struct PipelineOptions {
   // The detector's defaults are those measured on the standard take (README, issue 5).
   MarkerDetectorOptions detector;
+  // Each camera's faint-and-weak rule (detect/faint_detections.h) set from its first whole
+  // image, whose detections are then filtered by it too; false: detector's as given.
+  bool calibrate_faint_weak = true;
   ReconstructionOptions reconstruction;
   // The initial stage labels a frame when 80% of the markers have a point: on the standard
   // take the markers at the sides of the head are seen by one camera only and give no point
@@ -97,7 +101,7 @@ class FrameSetProcessor {
 
   Rig rig_;
   PipelineOptions options_;
-  std::vector<MarkerDetector> detectors_;
+  std::vector<TakeMarkerDetector> detectors_;
   Reconstructor reconstructor_;
   Tracker tracker_;
   ExpressionSolver solver_;

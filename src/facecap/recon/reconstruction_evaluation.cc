@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 
+#include "facecap/detect/take_marker_detector.h"
 #include "facecap/io/csv.h"
 #include "facecap/io/take_reader.h"
 #include "facecap/util/error.h"
@@ -282,7 +283,10 @@ ReconstructionEvaluation EvaluateReconstructionOnTake(const fs::path& take,
                        std::to_string(frames),
                    "evaluate a simulated take as `facecap simulate` wrote it");
   }
-  MarkerDetector detector(options.detector);
+  std::vector<TakeMarkerDetector> detectors;
+  for (int camera = 0; camera < rig.size(); ++camera) {
+    detectors.emplace_back(options.detector, options.calibrate_faint_weak);
+  }
   Reconstructor reconstructor(rig, options.reconstruction);
   FrameReconstruction reconstruction;
   std::vector<std::vector<Eigen::Vector2d>> pixels(rig.size());
@@ -293,7 +297,7 @@ ReconstructionEvaluation EvaluateReconstructionOnTake(const fs::path& take,
     const std::vector<cv::Mat> images = reader.ReadFrameSet(frame);
     for (int camera = 0; camera < rig.size(); ++camera) {
       pixels[camera].clear();
-      for (const MarkerDetection& detection : detector.Detect(images[camera]).detections) {
+      for (const MarkerDetection& detection : detectors[camera].Detect(images[camera]).detections) {
         pixels[camera].emplace_back(detection.x_px, detection.y_px);
       }
     }

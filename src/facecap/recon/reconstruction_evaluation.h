@@ -90,6 +90,9 @@ ReconstructionEvaluation EvaluateFrameReconstruction(
 
 struct TakeEvaluationOptions {
   MarkerDetectorOptions detector;
+  // Each camera's faint-and-weak rule from its first frame (detect/take_marker_detector.h), as
+  // the pipeline does.
+  bool calibrate_faint_weak = true;
   ReconstructionOptions reconstruction;
   ReconstructionEvaluationOptions evaluation;
   int max_frames = 0;  // 0: every frame of the take.
