@@ -1,6 +1,7 @@
 // Marker extraction held against the simulator's truth (issue 5, item 4): a short standard take
 // (8 frame-sets, 3 cameras) is simulated and detected by the facecap program, as a user would,
-// and `facecap detect --evaluate` gives recall, centroid RMS and false detections per image.
+// and `facecap detect --evaluate` gives recall, centroid RMS and false detections per image;
+// `facecap evaluate-reconstruction` the reconstruction's figures from the same detections.
 // The full 300-frame figures come from the same two commands without --frames (README).
 
 #include <gtest/gtest.h>
@@ -59,12 +60,29 @@ TEST_F(StandardTake, EveryImageIsEvaluatedAgainstTheTruth) {
   EXPECT_GT(a["visible"].get<int>(), 8 * 3 * 30) << a.dump();
 }
 
+// Lit skin beside the eyes and lips is left out by the faint-and-weak rule (3.9 per image
+// without it on the whole take, 1.0 with it).
 TEST_F(StandardTake, FalseDetectionsAreAtMostAFewPerImage) {
-  EXPECT_LE(accuracy_->at("false_per_image").get<double>(), 5.0) << accuracy_->dump();
+  EXPECT_LE(accuracy_->at("false_per_image").get<double>(), 2.0) << accuracy_->dump();
 }
 
-// What the detector reaches on the standard take (the whole take: recall 0.990, centroid RMS
-// 0.18 px), held so that it cannot slip back.
+// `facecap evaluate-reconstruction` reconstructs from the same detections (one TakeMarkerDetector
+// per camera) and holds the points against the truth (issue 7 item 5).
+TEST_F(StandardTake, ReconstructionIsEvaluatedOnTheSameDetections) {
+  const std::string output = RunFacecap("evaluate-reconstruction " + take_->string());
+  const size_t last_line = output.rfind('{');
+  ASSERT_NE(last_line, std::string::npos) << output;
+  const nlohmann::json r = nlohmann::json::parse(output.substr(last_line));
+  EXPECT_EQ(r["frames"].get<int>(), 8);
+  EXPECT_EQ(r["detections"].get<int>(), accuracy_->at("detections").get<int>()) << r.dump();
+  EXPECT_GE(r["reconstructed_fraction"].get<double>(), 0.97) << r.dump();
+  EXPECT_LE(r["wrong_correspondence_fraction"].get<double>(), 0.03) << r.dump();
+  EXPECT_LE(r["rms_ratio"].get<double>(), 1.05) << r.dump();
+  EXPECT_LT(r["rms_mm"].get<double>(), 0.5) << r.dump();
+}
+
+// What the detector reaches on the standard take (the whole take: recall 0.983, centroid RMS
+// 0.20 px), held so that it cannot slip back.
 TEST_F(StandardTake, RecallAndCentroidErrorHoldWhatTheDetectorReaches) {
   const nlohmann::json& a = *accuracy_;
   EXPECT_GE(a["recall"].get<double>(), 0.985) << a.dump();
