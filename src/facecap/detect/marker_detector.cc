@@ -6,7 +6,9 @@
 #include <cstring>
 #include <limits>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <string>
+#include <unordered_map>
 
 #include "facecap/detect/faint_detections.h"
 #include "facecap/util/error.h"
@@ -201,6 +203,8 @@ struct MarkerDetector::Scratch {
   std::vector<RingPixel> ring_pixels;
   std::vector<double> residuals;
   std::vector<uint64_t> mask_self, mask_other, mask_grown, mask_outer, mask_near_other, mask_tmp;
+  // Window mode: every region measured in this call, by key (nullopt: rejected).
+  std::unordered_map<int64_t, std::optional<MarkerDetection>> measured_regions;
 };
 
 namespace {
@@ -948,6 +952,7 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
     MarkerDetection detection;
   };
   std::vector<Found> found;
+  s.measured_regions.clear();
   for (size_t w = 0; w < windows.size(); ++w) {
     const SearchWindow& window = windows[w];
     const double r2 = window.radius_px * window.radius_px;
@@ -1003,9 +1008,18 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
         if (!result.candidates_capped) NoteCap(options_, result);
         break;
       }
-      ++result.candidates;
-      MarkerDetection detection;
-      if (!MeasureComponent(grey, rect, component, c, options_, s, detection)) continue;
+      // A region inside several windows is measured once: the measurement depends on the
+      // region and the image only, not on the rect it was labelled in.
+      auto [measured, first_time] = s.measured_regions.try_emplace(component.key);
+      if (first_time) {
+        ++result.candidates;
+        MarkerDetection detection;
+        if (MeasureComponent(grey, rect, component, c, options_, s, detection)) {
+          measured->second = detection;
+        }
+      }
+      if (!measured->second) continue;
+      const MarkerDetection& detection = *measured->second;
       const double dx = detection.x_px - window.x_px, dy = detection.y_px - window.y_px;
       if (dx * dx + dy * dy > r2) continue;
       found.push_back({component.key, static_cast<int>(w), detection});
