@@ -953,39 +953,69 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
   };
   std::vector<Found> found;
   s.measured_regions.clear();
-  for (size_t w = 0; w < windows.size(); ++w) {
-    const SearchWindow& window = windows[w];
-    const double r2 = window.radius_px * window.radius_px;
-    const PixelRect first = first_rects[w];
-    // First the window's own square: a region with its centroid inside the disc reaches into it,
-    // and is whole in the square or cut by it (then the rect grows).
-    const PixelRect square = first;
-    PixelRect wanted = first;
-    PixelRect rect = Clip(wanted, width, height);
-    if (rect.empty()) {
-      result.window_detections.emplace_back();
-      continue;
+  // Windows whose squares overlap, or come within kGrowStep of each other, are examined together
+  // in the bounding rect of their squares: a face's markers lie a window apart, and labelling
+  // each window on its own labelled their neighbours again, and grew around them.
+  const int count = static_cast<int>(windows.size());
+  std::vector<int> cluster_of(count);
+  for (int w = 0; w < count; ++w) cluster_of[w] = w;
+  const auto root = [&](int w) {
+    while (cluster_of[w] != w) w = cluster_of[w] = cluster_of[cluster_of[w]];
+    return w;
+  };
+  std::vector<int> by_x(count);
+  for (int w = 0; w < count; ++w) by_x[w] = w;
+  std::sort(by_x.begin(), by_x.end(),
+            [&](int a, int b) { return first_rects[a].x0 < first_rects[b].x0; });
+  for (int i = 0; i < count; ++i) {
+    const PixelRect& a = first_rects[by_x[i]];
+    for (int j = i + 1; j < count; ++j) {
+      const PixelRect& b = first_rects[by_x[j]];
+      if (b.x0 > a.x1 + kGrowStep) break;
+      if (b.y0 <= a.y1 + kGrowStep && a.y0 <= b.y1 + kGrowStep) {
+        cluster_of[root(by_x[i])] = root(by_x[j]);
+      }
     }
+  }
+  std::vector<std::vector<int>> members(count);
+  for (int w = 0; w < count; ++w) members[root(w)].push_back(w);
+  result.window_detections.assign(windows.size(), {});
+  for (int c = 0; c < count; ++c) {
+    if (members[c].empty()) continue;
+    PixelRect bounds = first_rects[members[c].front()];
+    for (const int w : members[c]) {
+      const PixelRect& r = first_rects[w];
+      bounds = {std::min(bounds.x0, r.x0), std::min(bounds.y0, r.y0), std::max(bounds.x1, r.x1),
+                std::max(bounds.y1, r.y1)};
+    }
+    const auto overlaps_a_square = [&](const PixelRect& b) {
+      for (const int w : members[c]) {
+        const PixelRect& q = first_rects[w];
+        if (!(b.x1 <= q.x0 || b.x0 >= q.x1 || b.y1 <= q.y0 || b.y0 >= q.y1)) return true;
+      }
+      return false;
+    };
+    PixelRect wanted = bounds;
+    PixelRect rect = Clip(wanted, width, height);
+    if (rect.empty()) continue;
     while (true) {
       ClosedEdgeMask(grey, rect, result.gradient_threshold, options_.close_gaps,
                      EdgeSideSign(options_), EdgeSideMargin(options_), s);
       FillAndLabel(rect, width, height, options_.max_area_px, s);
       PixelRect grown = wanted;
       for (const Component& component : s.components) {
-        // Larger still when whole.
         if (component.area > options_.max_area_px || component.encloses_large_hole) continue;
         if (MeasurableWithin(component, rect, width, height, margin)) continue;
         const PixelRect& b = component.bbox;
-        if (b.x1 <= square.x0 || b.x0 >= square.x1 || b.y1 <= square.y0 || b.y0 >= square.y1)
-          continue;
+        if (!overlaps_a_square(b)) continue;
         if (b.x0 - margin < rect.x0 && rect.x0 > 0)
-          grown.x0 = std::max(wanted.x0 - kGrowStep, first.x0 - max_growth);
+          grown.x0 = std::max(wanted.x0 - kGrowStep, bounds.x0 - max_growth);
         if (b.y0 - margin < rect.y0 && rect.y0 > 0)
-          grown.y0 = std::max(wanted.y0 - kGrowStep, first.y0 - max_growth);
+          grown.y0 = std::max(wanted.y0 - kGrowStep, bounds.y0 - max_growth);
         if (b.x1 + margin > rect.x1 && rect.x1 < width)
-          grown.x1 = std::min(wanted.x1 + kGrowStep, first.x1 + max_growth);
+          grown.x1 = std::min(wanted.x1 + kGrowStep, bounds.x1 + max_growth);
         if (b.y1 + margin > rect.y1 && rect.y1 < height)
-          grown.y1 = std::min(wanted.y1 + kGrowStep, first.y1 + max_growth);
+          grown.y1 = std::min(wanted.y1 + kGrowStep, bounds.y1 + max_growth);
       }
       const PixelRect grown_rect = Clip(grown, width, height);
       if (grown_rect.x0 == rect.x0 && grown_rect.y0 == rect.y0 && grown_rect.x1 == rect.x1 &&
@@ -995,36 +1025,34 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
       rect = grown_rect;
     }
     result.components += static_cast<int>(s.components.size());
-    for (int c = 0; c < static_cast<int>(s.components.size()); ++c) {
-      const Component& component = s.components[c];
+    for (int k = 0; k < static_cast<int>(s.components.size()); ++k) {
+      const Component& component = s.components[k];
       if (component.area < options_.min_area_px || component.area > options_.max_area_px ||
           component.encloses_large_hole)
         continue;
       if (!MeasurableWithin(component, rect, width, height, margin)) continue;
-      const PixelRect& b = component.bbox;
-      if (b.x1 <= square.x0 || b.x0 >= square.x1 || b.y1 <= square.y0 || b.y0 >= square.y1)
-        continue;  // The centroid lies inside the box, so outside the window's disc.
-      if (result.candidates == options_.max_candidates) {
-        if (!result.candidates_capped) NoteCap(options_, result);
-        break;
-      }
-      // A region inside several windows is measured once: the measurement depends on the
-      // region and the image only, not on the rect it was labelled in.
+      if (!overlaps_a_square(component.bbox)) continue;
       auto [measured, first_time] = s.measured_regions.try_emplace(component.key);
       if (first_time) {
+        if (result.candidates == options_.max_candidates) {
+          if (!result.candidates_capped) NoteCap(options_, result);
+          break;
+        }
         ++result.candidates;
         MarkerDetection detection;
-        if (MeasureComponent(grey, rect, component, c, options_, s, detection)) {
+        if (MeasureComponent(grey, rect, component, k, options_, s, detection)) {
           measured->second = detection;
         }
       }
       if (!measured->second) continue;
       const MarkerDetection& detection = *measured->second;
-      const double dx = detection.x_px - window.x_px, dy = detection.y_px - window.y_px;
-      if (dx * dx + dy * dy > r2) continue;
-      found.push_back({component.key, static_cast<int>(w), detection});
+      for (const int w : members[c]) {
+        const double dx = detection.x_px - windows[w].x_px, dy = detection.y_px - windows[w].y_px;
+        if (dx * dx + dy * dy <= windows[w].radius_px * windows[w].radius_px) {
+          found.push_back({component.key, w, detection});
+        }
+      }
     }
-    result.window_detections.emplace_back();
   }
 
   // Each marker once (a region is named by its first pixel, whichever rect found it), sorted by

@@ -5,7 +5,8 @@
 // optional) -> interior fill -> connected components -> area bounds -> sub-pixel centroid ->
 // grey-level check at the centroid -> sorted order.
 // And the search-window mode of the tracking stage (paper section 7): the same measurement
-// inside small windows around predicted positions, at a cost proportional to the windows' area.
+// inside small windows around predicted positions, at a cost that follows the area the windows
+// cover.
 //
 // The pipeline is written by hand rather than composed from OpenCV calls (opencv_baseline.h holds
 // that composition, the baseline of bench/detect_bench.cc) because the fused row passes, the
@@ -165,9 +166,11 @@ class MarkerDetector {
   MarkerDetectionResult Detect(const cv::Mat& image);
 
   // Only inside `windows`. With the fixed threshold the detections are exactly the full-frame
-  // detections whose centroid lies inside a window (a region cut by a window's border is
-  // re-examined in a larger area until it is whole). Throws for a bad image or a window with a
-  // non-finite centre or a radius <= 0 (naming the window).
+  // detections whose centroid lies inside a window. Windows whose squares overlap or nearly
+  // touch are examined together, in the bounding rect of their squares (a region cut by its
+  // border is re-examined in a larger area until it is whole), and every region is measured
+  // once. Throws for a bad image or a window with a non-finite centre or a radius <= 0 (naming
+  // the window).
   MarkerDetectionResult DetectInWindows(const cv::Mat& image,
                                         const std::vector<SearchWindow>& windows);
 
