@@ -15,6 +15,7 @@
 #include "facecap/detect/take_marker_detector.h"
 #include "facecap/io/csv.h"
 #include "facecap/io/take_reader.h"
+#include "facecap/recon/reconstruction_csv.h"
 #include "facecap/util/error.h"
 #include "facecap/util/progress.h"
 
@@ -127,7 +128,6 @@ void RunDetect(DetectCommandOptions& options) {
   detector_options.close_gaps = options.close;
   detector_options.marker_side_edges = !options.either_side;
   detector_options.Check();
-  const bool calibrate = !options.fixed_thresholds && detector_options.weak_contrast == 0;
 
   TakeReader reader(options.take);
   std::map<std::pair<int, int>, std::vector<TruthProjection>> truth;
@@ -136,20 +136,19 @@ void RunDetect(DetectCommandOptions& options) {
   for (const std::string& note : reader.notes()) std::cerr << "facecap detect: " << note << '\n';
   const int frames =
       options.frames > 0 ? std::min(options.frames, reader.frame_count()) : reader.frame_count();
-  CsvWriter csv(options.out, {"frame", "camera", "x_px", "y_px", "area_px", "roundness"});
+  DetectionsCsvWriter csv(options.out);
   ProgressBar progress("detect", frames, "frames");
   int64_t detections = 0, capped_images = 0;
   std::map<std::string, int> warnings;
   std::vector<TakeMarkerDetector> detectors;
   for (int camera = 0; camera < reader.camera_count(); ++camera) {
-    detectors.emplace_back(detector_options, calibrate);
+    detectors.emplace_back(detector_options, !options.fixed_thresholds);
   }
   for (int frame = 0; frame < frames; ++frame) {
     const std::vector<cv::Mat> images = reader.ReadFrameSet(frame);
     for (int camera = 0; camera < static_cast<int>(images.size()); ++camera) {
       const MarkerDetectionResult result = detectors[camera].Detect(images[camera]);
-      for (const MarkerDetection& d : result.detections)
-        csv.AddRow({frame, camera, d.x_px, d.y_px, d.area_px, d.roundness});
+      csv.AddImage(frame, camera, result.detections);
       if (options.evaluate) {
         std::vector<DetectedPoint> points;
         for (const MarkerDetection& d : result.detections) points.push_back({d.x_px, d.y_px});

@@ -29,6 +29,15 @@ PixelRect Clip(const PixelRect& rect, int image_width, int image_height) {
           std::min(rect.y1, image_height)};
 }
 
+PixelRect BoundingRect(const PixelRect& a, const PixelRect& b) {
+  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+}
+
+// Whether a and b share a pixel, or would when both are grown by `gap` pixels.
+bool Overlap(const PixelRect& a, const PixelRect& b, int gap = 0) {
+  return a.x0 < b.x1 + gap && b.x0 < a.x1 + gap && a.y0 < b.y1 + gap && b.y0 < a.y1 + gap;
+}
+
 // A run of foreground (or background) pixels [x0, x1) in one row, columns relative to the rect.
 struct Run {
   int32_t x0;
@@ -959,41 +968,28 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
   const int count = static_cast<int>(windows.size());
   std::vector<int> cluster_of(count);
   for (int w = 0; w < count; ++w) cluster_of[w] = w;
-  const auto root = [&](int w) {
-    while (cluster_of[w] != w) w = cluster_of[w] = cluster_of[cluster_of[w]];
-    return w;
-  };
   std::vector<int> by_x(count);
   for (int w = 0; w < count; ++w) by_x[w] = w;
   std::sort(by_x.begin(), by_x.end(),
             [&](int a, int b) { return first_rects[a].x0 < first_rects[b].x0; });
   for (int i = 0; i < count; ++i) {
-    const PixelRect& a = first_rects[by_x[i]];
     for (int j = i + 1; j < count; ++j) {
-      const PixelRect& b = first_rects[by_x[j]];
-      if (b.x0 > a.x1 + kGrowStep) break;
-      if (b.y0 <= a.y1 + kGrowStep && a.y0 <= b.y1 + kGrowStep) {
-        cluster_of[root(by_x[i])] = root(by_x[j]);
+      if (first_rects[by_x[j]].x0 >= first_rects[by_x[i]].x1 + kGrowStep) break;
+      if (Overlap(first_rects[by_x[i]], first_rects[by_x[j]], kGrowStep)) {
+        Unite(cluster_of, by_x[i], by_x[j]);
       }
     }
   }
   std::vector<std::vector<int>> members(count);
-  for (int w = 0; w < count; ++w) members[root(w)].push_back(w);
+  for (int w = 0; w < count; ++w) members[FindRoot(cluster_of, w)].push_back(w);
   result.window_detections.assign(windows.size(), {});
   for (int c = 0; c < count; ++c) {
     if (members[c].empty()) continue;
     PixelRect bounds = first_rects[members[c].front()];
-    for (const int w : members[c]) {
-      const PixelRect& r = first_rects[w];
-      bounds = {std::min(bounds.x0, r.x0), std::min(bounds.y0, r.y0), std::max(bounds.x1, r.x1),
-                std::max(bounds.y1, r.y1)};
-    }
+    for (const int w : members[c]) bounds = BoundingRect(bounds, first_rects[w]);
     const auto overlaps_a_square = [&](const PixelRect& b) {
-      for (const int w : members[c]) {
-        const PixelRect& q = first_rects[w];
-        if (!(b.x1 <= q.x0 || b.x0 >= q.x1 || b.y1 <= q.y0 || b.y0 >= q.y1)) return true;
-      }
-      return false;
+      return std::any_of(members[c].begin(), members[c].end(),
+                         [&](int w) { return Overlap(b, first_rects[w]); });
     };
     PixelRect wanted = bounds;
     PixelRect rect = Clip(wanted, width, height);

@@ -5,7 +5,7 @@
 namespace facecap {
 
 TakeMarkerDetector::TakeMarkerDetector(const MarkerDetectorOptions& options, bool calibrate)
-    : detector_(options), calibrated_(!calibrate) {}
+    : detector_(options), calibrated_(!calibrate || options.weak_contrast > 0) {}
 
 MarkerDetectionResult TakeMarkerDetector::Detect(const cv::Mat& image) {
   MarkerDetectionResult result = detector_.Detect(image);

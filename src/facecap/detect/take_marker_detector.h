@@ -13,7 +13,8 @@ namespace facecap {
 
 class TakeMarkerDetector {
  public:
-  // calibrate = false: `options` as given (their faint_grey and weak_contrast included).
+  // The rule is set from the first whole image unless calibrate is false or `options` give one
+  // (weak_contrast > 0); then `options` are used as given.
   explicit TakeMarkerDetector(const MarkerDetectorOptions& options, bool calibrate = true);
 
   MarkerDetectionResult Detect(const cv::Mat& image);

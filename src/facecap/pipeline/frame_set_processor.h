@@ -27,7 +27,8 @@ struct PipelineOptions {
   // The detector's defaults are those measured on the standard take (README, issue 5).
   MarkerDetectorOptions detector;
   // Each camera's faint-and-weak rule (detect/faint_detections.h) set from its first whole
-  // image, whose detections are then filtered by it too; false: detector's as given.
+  // image, whose detections are then filtered by it too, unless `detector` gives one; false:
+  // `detector` as given.
   bool calibrate_faint_weak = true;
   ReconstructionOptions reconstruction;
   // The initial stage labels a frame when 80% of the markers have a point: on the standard
