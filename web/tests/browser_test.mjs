@@ -6,7 +6,7 @@
 // checks the pages named (both when none is named). Prints one line per check and
 // "N passed, N failed"; exits 1 on any failure.
 import { chromium } from 'playwright-core';
-import { existsSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 
 const dir = resolve(process.argv[2] || '.');
@@ -48,9 +48,14 @@ async function nonBlankShare(page, png) {
   }, png.toString('base64'));
 }
 
+// Chromium puts its singleton socket under TMPDIR, and a Unix socket path holds at most 107
+// bytes: a test's TMPDIR deep inside a build tree is too long. The browser gets a short one of
+// its own, under /tmp, removed when the pages are checked.
+const browserTmp = mkdtempSync('/tmp/facecap-browser-');
 const browser = await chromium.launch({
   executablePath,
   headless: true,
+  env: { ...process.env, TMPDIR: browserTmp },
   args: ['--no-sandbox', '--disable-gpu', '--use-gl=angle', '--use-angle=swiftshader',
          '--enable-unsafe-swiftshader', '--disable-quic', '--no-first-run',
          '--disable-background-networking', '--disable-component-update', '--disable-sync'],
@@ -119,6 +124,7 @@ try {
   }
 } finally {
   await browser.close();
+  rmSync(browserTmp, { recursive: true, force: true });
 }
 console.log(`${passed} passed, ${failed} failed`);
 process.exit(failed > 0 ? 1 : 0);
