@@ -328,6 +328,11 @@ FaceTakeRenderer::FaceTakeRenderer(const Rig& rig, const Performer& performer,
       s.prop_is_teeth.push_back(true);
     }
   }
+  // A marker on the lip's edge overhangs the slit, and more so as the mouth opens: the part of
+  // its disc over the slit is seen in front of the cavity or the teeth, so the props carry the
+  // discs as the skin does (the visibility truth already counts that part as seen). 30 mm: the
+  // cavity lies 14 mm behind the lips and the lower lip travels with the jaw.
+  for (RenderMesh& prop : s.props_in_face) AssignDiscsToTriangles(s.discs, 30.0f, prop);
   s.props = s.props_in_face;
 
   // Eyes: the lid markers and their neutral distance (paper section 5.2).

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+#include <opencv2/imgproc.hpp>
+#include <optional>
 #include <set>
 
 #include "facecap/camera/standard_rigs.h"
@@ -131,6 +134,60 @@ TEST(FaceTakeFaceHeadTest, StressPropsShowOnTheFaceHead) {
   }
   EXPECT_TRUE(teeth_frames.count(kOpenFrame));
   EXPECT_FALSE(teeth_frames.count(kClosedFrame));
+}
+
+// A lip marker's disc overhangs the mouth slit, more so as the mouth opens; the truth counts the
+// overhang as seen (the disc lies in front of the cavity and the teeth), so the image must show
+// it. On sharp, noise-free images, every pixel lying inside a seen lip marker's projected disc by
+// half a pixel is as bright as the disc, in the closed and the open frame.
+TEST(FaceTakeFaceHeadTest, LipMarkersShowWholeOverTheMouthSlit) {
+  Scene scene;
+  scene.options.passes = 1;
+  scene.options.sensor.defocus_sigma_px = 0;
+  scene.options.sensor.read_noise_dn = 0;
+  scene.options.sensor.shot_noise_dn2_per_dn = 0;
+  FaceTakeRenderer renderer(scene.rig, scene.performer, scene.options);
+  const std::vector<PerformerMarker>& markers = scene.performer.markers();
+  int checked = 0;
+  for (int frame : {kClosedFrame, kOpenFrame}) {
+    const FaceTakeRenderer::FrameTruth truth = renderer.Render(frame);
+    for (int c = 0; c < scene.rig.size(); ++c) {
+      const Camera& camera = scene.rig.cameras[c];
+      for (size_t m = 0; m < markers.size(); ++m) {
+        if (markers[m].group != "mouth" || truth.visible_fraction[c][m] < 0.95 ||
+            truth.view_angle_deg[c][m] > 60)
+          continue;
+        // The disc's outline through the camera.
+        const Eigen::Vector3d normal = truth.marker_normals_in_rig[m].normalized();
+        const Eigen::Vector3d e1 = normal.cross(Eigen::Vector3d::UnitX()).normalized();
+        const Eigen::Vector3d e2 = normal.cross(e1);
+        std::vector<cv::Point2f> outline;
+        for (int k = 0; k < 64; ++k) {
+          const double angle = 2 * std::numbers::pi * k / 64;
+          const std::optional<Eigen::Vector2d> point = camera.Project(
+              truth.markers_in_rig[m] +
+              0.5 * markers[m].diameter_mm * (std::cos(angle) * e1 + std::sin(angle) * e2));
+          ASSERT_TRUE(point.has_value());
+          outline.emplace_back(static_cast<float>(point->x()), static_cast<float>(point->y()));
+        }
+        const cv::Rect box =
+            cv::boundingRect(outline) & cv::Rect(0, 0, camera.image_width, camera.image_height);
+        const cv::Mat& image = truth.images[c];
+        int brightest = 0, darkest = 255;
+        for (int y = box.y; y < box.y + box.height; ++y) {
+          for (int x = box.x; x < box.x + box.width; ++x) {
+            if (cv::pointPolygonTest(outline, cv::Point2f(x, y), true) < 0.5) continue;
+            brightest = std::max<int>(brightest, image.at<uint8_t>(y, x));
+            darkest = std::min<int>(darkest, image.at<uint8_t>(y, x));
+          }
+        }
+        EXPECT_GE(darkest, 0.8 * brightest)
+            << markers[m].name << " in camera " << c << ", frame " << frame;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GE(checked, 20);
 }
 
 }  // namespace
