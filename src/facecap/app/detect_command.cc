@@ -243,11 +243,12 @@ void AddDetectCommand(CLI::App& app) {
       ->capture_default_str();
   detect
       ->add_option("--weight-floor", d.weight_floor,
-                   "centroid weights start at this share of the region's peak contrast")
+                   "centroid weights start at this coverage of a pixel by the disc (its contrast "
+                   "over the step from background to the disc's plateau)")
       ->capture_default_str();
   detect
       ->add_option("--weight-saturation", d.weight_saturation,
-                   "centroid weights stop growing at this share of the peak contrast")
+                   "centroid weights stop growing at this coverage")
       ->capture_default_str();
   detect
       ->add_option("--min-contrast", d.min_contrast,

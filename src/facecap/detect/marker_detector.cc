@@ -62,6 +62,9 @@ struct Component {
 };
 
 constexpr int kMaxMagnitude = 2040;  // |gx| + |gy| of the 3x3 Sobel on 8-bit grey.
+// Grey levels between the background and the disc's plateau below which a pixel's coverage by
+// the disc cannot be told from noise: such a pixel weighs nothing in the centroid.
+constexpr double kMinCoverageStep = 4;
 
 int FindRoot(std::vector<int>& parent, int i) {
   int root = i;
@@ -753,45 +756,49 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
   }
   const double plane_a = plane.a, plane_b = plane.b, plane_c = plane.c;
 
-  // Intensity-weighted centroid over the grown region, background removed (paper 3.2), the
-  // weight of a pixel growing with its contrast from weight_floor to weight_saturation of the
-  // region's peak and constant above. Within that band the blurred rim places the disc's edge to
-  // a fraction of a pixel. Above it all of the disc weighs the same, so that shading across it
-  // does not pull the centroid. Below it, skin a little brighter than the fitted background (a
-  // lit lip or eyelid beside the marker, inside the grown region) weighs nothing; with weights
-  // from 0 those pixels, many and on one side, moved the centroid by up to a pixel.
+  // Intensity-weighted centroid over the grown region, background removed (paper 3.2). A
+  // pixel's weight follows the share of it the disc covers: its contrast over the step from the
+  // background there up to the disc's plateau (the region's brightest grey), from weight_floor
+  // to weight_saturation and constant above. Within that band the blurred rim places the disc's
+  // edge to a fraction of a pixel. Dividing by the local step matters where the skin around the
+  // marker darkens towards one side (the shadow under a lip): raw contrast made the rim on the
+  // dark side weigh more and moved the centroid towards it by up to 0.4 px. Above the band all
+  // of the disc weighs the same, so that shading across it does not pull the centroid. Below it,
+  // skin a little brighter than the fitted background (a lit lip or eyelid beside the marker,
+  // inside the grown region) weighs nothing.
   const double sign = options.polarity == MarkerPolarity::kBright ? 1.0 : -1.0;
-  double peak = 0;
+  double plateau = -256;
   for (int j = 0; j < ph; ++j) {
     const uint8_t* pixels = grey.ptr<uint8_t>(patch.y0 + j) + patch.x0;
     const size_t row = static_cast<size_t>(j) * ms;
-    const double v = patch.y0 + j - oy;
     for (int q = 0; q < ms - 1; ++q) {
       uint64_t bits = self[row + q];
       while (bits != 0) {
         const int i = q * 64 + std::countr_zero(bits);
         bits &= bits - 1;
-        peak = std::max(
-            peak, sign * (pixels[i] - (plane_a + plane_b * (patch.x0 + i - ox) + plane_c * v)));
+        plateau = std::max(plateau, sign * pixels[i]);
       }
     }
   }
-  const double floor_level = options.weight_floor * peak;
-  const double cap = options.weight_saturation * peak - floor_level;
+  const double floor_share = options.weight_floor;
+  const double cap = options.weight_saturation - floor_share;
   double w_sum = 0, wu = 0, wv = 0, wuu = 0, wuv = 0, wvv = 0;
   for (int j = 0; j < ph; ++j) {
     const uint8_t* pixels = grey.ptr<uint8_t>(patch.y0 + j) + patch.x0;
     const size_t row = static_cast<size_t>(j) * ms;
     const double v = patch.y0 + j - oy;
-    const double row_plane = plane_a + plane_c * v;
     for (int q = 0; q < ms - 1; ++q) {
       uint64_t bits = grown[row + q] & ~other[row + q];
       while (bits != 0) {
         const int i = q * 64 + std::countr_zero(bits);
         bits &= bits - 1;
         const double u = patch.x0 + i - ox;
+        // In the reference detector's order of operations, so that the two agree to the last bit.
+        const double background = sign * (plane_a + plane_b * u + plane_c * v);
+        const double step = plateau - background;
+        if (step < kMinCoverageStep) continue;
         const double weight =
-            std::clamp(sign * (pixels[i] - (row_plane + plane_b * u)) - floor_level, 0.0, cap);
+            std::clamp((sign * pixels[i] - background) / step - floor_share, 0.0, cap);
         w_sum += weight;
         wu += weight * u;
         wv += weight * v;

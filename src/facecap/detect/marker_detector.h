@@ -82,11 +82,12 @@ struct MarkerDetectorOptions {
   // shading gradient under the marker does not pull the centroid.
   int centroid_grow_px = 2;
   int background_ring_px = 2;
-  // Weights are sign x (grey - background) - weight_floor x peak, clipped to
-  // [0, (weight_saturation - weight_floor) x peak], peak = the region's largest contrast (see
-  // MeasureComponent in marker_detector.cc for why).
-  double weight_floor = 0.5;
-  double weight_saturation = 0.8;
+  // A pixel's weight is its coverage by the disc, (grey - background) / (plateau - background)
+  // with plateau the region's brightest grey (darkest for dark markers), minus weight_floor and
+  // clipped to [0, weight_saturation - weight_floor] (see MeasureComponent in
+  // marker_detector.cc for why).
+  double weight_floor = 0.6;
+  double weight_saturation = 0.9;
 
   // Grey-level check at the centroid (paper 3.2), in the marker's direction: the bilinear grey
   // at the centroid minus the fitted background there must be at least min_contrast; and the

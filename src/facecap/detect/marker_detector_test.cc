@@ -68,7 +68,12 @@ void ExpectSameDetections(const std::vector<MarkerDetection>& expected,
     EXPECT_NEAR(expected[i].x_px, actual[i].x_px, tolerance) << what << " detection " << i;
     EXPECT_NEAR(expected[i].y_px, actual[i].y_px, tolerance) << what << " detection " << i;
     EXPECT_EQ(expected[i].area_px, actual[i].area_px) << what << " detection " << i;
-    EXPECT_NEAR(expected[i].roundness, actual[i].roundness, tolerance) << what << " " << i;
+    // Roundness is the square root of the axes' variance ratio, which near 0 (a region whose
+    // weight lies on a line) turns the eigen solvers' rounding of 1e-16 into 1e-8: the ratio
+    // itself is compared.
+    EXPECT_NEAR(expected[i].roundness * expected[i].roundness,
+                actual[i].roundness * actual[i].roundness, tolerance)
+        << what << " " << i;
     EXPECT_NEAR(expected[i].contrast, actual[i].contrast, 1e-6) << what << " " << i;
     EXPECT_EQ(expected[i].touches_image_border, actual[i].touches_image_border) << what;
   }
@@ -94,9 +99,9 @@ Scene ClearDiscs(uint32_t seed, double ellipse_fraction = 0.0, int width = 640, 
 }
 
 // The issue's bound on the standard take, 0.08 px. The centroid's weights grow over the band
-// from half to 80% of the peak contrast only (marker_detector.h), which on a face keeps the lit
-// skin beside a marker out; on these sharp-edged discs it costs the centroid the rim's finest
-// sub-pixel information: 0.04-0.06 px where weights from 0 reached 0.02-0.04.
+// from 60% to 90% of a pixel's coverage by the disc only (marker_detector.h), which on a face
+// keeps the lit skin beside a marker out; on these sharp-edged discs it costs the centroid the
+// rim's finest sub-pixel information: about 0.05 px where weights from 0 reached 0.02-0.04.
 constexpr double kCentroidRmsBoundPx = 0.08;
 
 TEST(MarkerDetector, FindsEveryClearDiscWithCentroidErrorUnderTheIssuesBound) {

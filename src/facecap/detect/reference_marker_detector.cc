@@ -229,18 +229,21 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
       if (std::abs(at(p.x, p.y) - plane_at(plane, p.x - ox, p.y - oy)) <= limit) kept.push_back(p);
     plane = kept.empty() ? Eigen::Vector3d::Zero() : fit_plane(kept);
 
-    double peak = 0;
-    for (const Pixel& p : region)
-      peak = std::max(peak, sign * (at(p.x, p.y) - plane_at(plane, p.x - ox, p.y - oy)));
-    const double floor_level = options.weight_floor * peak;
-    const double cap = options.weight_saturation * peak - floor_level;
+    // Weights by the disc's coverage of a pixel: contrast over the step from the background to
+    // the region's brightest grey.
+    double plateau = -256;
+    for (const Pixel& p : region) plateau = std::max(plateau, sign * at(p.x, p.y));
     double w_sum = 0;
     Eigen::Vector2d w_first = Eigen::Vector2d::Zero();
     Eigen::Matrix2d w_second = Eigen::Matrix2d::Zero();
     for (const Pixel& p : grown_pixels) {
       const Eigen::Vector2d uv(p.x - ox, p.y - oy);
-      const double contrast = sign * (at(p.x, p.y) - plane_at(plane, uv.x(), uv.y()));
-      const double weight = std::clamp(contrast - floor_level, 0.0, cap);
+      const double background = sign * plane_at(plane, uv.x(), uv.y());
+      const double step = plateau - background;
+      if (step < 4) continue;  // Coverage lost in noise (marker_detector.cc, kMinCoverageStep).
+      const double coverage = (sign * at(p.x, p.y) - background) / step;
+      const double weight = std::clamp(coverage - options.weight_floor, 0.0,
+                                       options.weight_saturation - options.weight_floor);
       w_sum += weight;
       w_first += weight * uv;
       w_second += weight * uv * uv.transpose();
