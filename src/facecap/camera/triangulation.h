@@ -29,8 +29,9 @@ struct TriangulationOptions {
   int max_iterations = 5;
   double step_tolerance_mm = 1e-6;
   // A point whose RMS reprojection error exceeds this is retried without its worst view (when
-  // it has >= 3 views) and rejected if it still exceeds it.
-  double max_reprojection_px = 1.0;
+  // it has >= 3 views) and rejected if it still exceeds it. 0.75 px: some 5 times the
+  // centroids' error on the standard take.
+  double max_reprojection_px = 0.75;
   bool retry_without_worst_view = true;
 
   void Check() const;  // Throws facecap::Error (kBadInput) naming the bad field.

@@ -26,8 +26,12 @@ namespace facecap {
 
 struct CorrespondenceOptions {
   DepthRange depth_range;
-  // Largest distance, in pixels, of a detection from the epipolar segment of its partner.
-  double epipolar_tolerance_px = 2.0;
+  // Largest distance, in pixels, of a detection from the epipolar segment of its partner. 1 px
+  // is some 7 times the centroids' error on the standard take and above a good calibration's
+  // residual; 2 px let one marker seen by a single camera pair with a blob near it in another
+  // (1.0% of points wrong on the standard take, 0.64% at 1 px with the reprojection limit
+  // below). A rig calibrated worse needs more.
+  double epipolar_tolerance_px = 1.0;
 
   void Check() const;  // Throws facecap::Error (kBadInput) naming the bad field.
 };

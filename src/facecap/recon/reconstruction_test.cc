@@ -135,13 +135,15 @@ TEST(Reconstruction, TwoCandidatesNearOneSegmentAreDecidedByReprojectionError) {
   const Rig rig = FirstCameras(MakePaperRig(), 2);
   const Eigen::Vector3d marker = StandardRigTargetInRig(rig);
   Pixels pixels = Project(rig, {marker});
-  // A second blob in camera 1, 1.2 px off the marker's image across its epipolar line: within
-  // the tolerance of the segment, so camera 0's detection has two consistent partners.
+  // A second blob in camera 1, 0.6 of the tolerance off the marker's image across its epipolar
+  // line: within the tolerance of the segment, so camera 0's detection has two consistent
+  // partners.
+  const double tolerance_px = CorrespondenceOptions().epipolar_tolerance_px;
   const EpipolarSegment segment = EpipolarSegmentOfPixel(rig, 0, pixels[0][0], 1, {});
   const Eigen::Vector2d along = (segment.end - segment.start).normalized();
   const Eigen::Vector2d across(-along.y(), along.x());
-  pixels[1].insert(pixels[1].begin(), pixels[1][0] + 1.2 * across);
-  ASSERT_GT(DistanceToSegmentPx(segment, rig.cameras[1], pixels[1][0]), 1.0);
+  pixels[1].insert(pixels[1].begin(), pixels[1][0] + 0.6 * tolerance_px * across);
+  ASSERT_GT(DistanceToSegmentPx(segment, rig.cameras[1], pixels[1][0]), 0.5 * tolerance_px);
 
   Reconstructor reconstructor(rig);
   const FrameReconstruction frame = reconstructor.Reconstruct(pixels);
@@ -184,7 +186,11 @@ TEST(Reconstruction, SpuriousBlobInOneViewIsRejectedByTheRetryWithoutTheWorstVie
   Pixels pixels = Project(rig, {marker});
   // Camera 2 does not see the marker, but has a blob 2.5 px from where the marker would be, on a
   // side where it lies within the tolerance of both other detections' segments: the triple is
-  // pairwise consistent, yet reprojects badly.
+  // pairwise consistent, yet reprojects badly. The tolerances of a rig calibrated less well
+  // (2 px, 1 px), wide enough for such a blob to pass the pairwise test.
+  ReconstructionOptions options;
+  options.correspondence.epipolar_tolerance_px = 2.0;
+  options.triangulation.max_reprojection_px = 1.0;
   const Eigen::Vector2d image_in_2 = pixels[2][0];
   const EpipolarSegment segment_of_0 = EpipolarSegmentOfPixel(rig, 0, pixels[0][0], 2, {});
   const EpipolarSegment segment_of_1 = EpipolarSegmentOfPixel(rig, 1, pixels[1][0], 2, {});
@@ -204,11 +210,11 @@ TEST(Reconstruction, SpuriousBlobInOneViewIsRejectedByTheRetryWithoutTheWorstVie
   for (int camera = 0; camera < 3; ++camera) {
     views.push_back(MakeTriangulationView(rig.cameras[camera], pixels[camera][0]));
   }
-  TriangulationOptions no_retry;
+  TriangulationOptions no_retry = options.triangulation;
   no_retry.retry_without_worst_view = false;
   ASSERT_EQ(Triangulate(views, no_retry).status, TriangulationStatus::kReprojectionTooLarge);
 
-  Reconstructor reconstructor(rig);
+  Reconstructor reconstructor(rig, options);
   const FrameReconstruction frame = reconstructor.Reconstruct(pixels);
   ASSERT_EQ(frame.points.size(), 1u);
   EXPECT_EQ(ViewSet(frame, frame.points[0]), (std::set<std::pair<int, int>>{{0, 0}, {1, 0}}));
@@ -237,11 +243,16 @@ TEST(Reconstruction, DetectionsThatAgreeOnlyOutsideTheDepthRangeAreRejected) {
 }
 
 // With pixel noise, against the same triangulation given the true correspondences.
+// The tolerances follow the noise as a user would set them for their centroids' error: the
+// defaults at 0.1 and 0.2 px, 2 px and 1 px at 0.3 px.
 TEST(Reconstruction, WithNoiseMatchesTriangulatingTheTrueCorrespondences) {
   const Rig rig = MakePaperRig();
-  Reconstructor reconstructor(rig);
   for (const double noise_px : {0.1, 0.2, 0.3}) {
     SCOPED_TRACE(noise_px);
+    ReconstructionOptions options;
+    options.correspondence.epipolar_tolerance_px = std::max(1.0, 6.7 * noise_px);
+    options.triangulation.max_reprojection_px = std::max(0.75, 3.34 * noise_px);
+    Reconstructor reconstructor(rig, options);
     int markers = 0, found = 0, wrong = 0, wrong_with_three_views = 0;
     double ours_squared = 0, truth_squared = 0;
     int ours_count = 0, truth_count = 0;
@@ -270,7 +281,7 @@ TEST(Reconstruction, WithNoiseMatchesTriangulatingTheTrueCorrespondences) {
           views.push_back(
               MakeTriangulationView(rig.cameras[camera], scene.pixels[camera][detection]));
         }
-        const TriangulatedPoint point = Triangulate(views);
+        const TriangulatedPoint point = Triangulate(views, options.triangulation);
         if (!point.ok()) continue;
         truth_squared += (point.point_in_rig - scene.markers_in_rig[marker]).squaredNorm();
         ++truth_count;
