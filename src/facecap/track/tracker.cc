@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "facecap/geometry/horn_alignment.h"
+#include "facecap/geometry/robust_horn_alignment.h"
 #include "facecap/util/error.h"
 
 namespace facecap {
@@ -416,6 +417,18 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
         if (p >= 0) taken[p] = 1;
       }
     }
+  }
+  // The final pose (NOTES.md 4.2): Horn's method on every matched rigid marker, with Cauchy
+  // weights so that one marker a millimetre or two off does not tilt the head.
+  {
+    std::vector<Eigen::Vector3d> in_face, in_rig;
+    for (const int m : rigid_) {
+      if (point_of_marker[m] < 0) continue;
+      in_face.push_back(neutral_in_face_[m]);
+      in_rig.push_back(points_in_rig[point_of_marker[m]]);
+    }
+    const RobustHornAlignment robust = AlignHornRobust(in_face, in_rig, options_.pose);
+    if (robust.fit.ok()) fit = robust.fit;
   }
   const Rigid3& rig_from_face = fit.q_from_p;
   const Rigid3 face_from_rig = rig_from_face.Inverse();

@@ -52,6 +52,7 @@
 #include "facecap/geometry/convex_polygon.h"
 #include "facecap/geometry/feature_polygon_search.h"
 #include "facecap/geometry/rigid3.h"
+#include "facecap/geometry/robust_horn_alignment.h"
 #include "facecap/geometry/statistic_alignment.h"
 #include "facecap/track/initial_labelling.h"
 #include "facecap/track/marker_template.h"
@@ -119,6 +120,8 @@ struct TrackerOptions {
   int min_rigid_matches = 3;
   double max_rigid_rms_mm = 1.5;
   double rigid_outlier_mm = 2.5;
+  // The final head pose's robust fit to the matched rigid markers.
+  RobustHornOptions pose;
 
   void Check() const;  // Throws facecap::Error (kBadInput) naming the bad field.
 };
