@@ -22,6 +22,7 @@ void PipelineOptions::Check() const {
   detector.Check();
   reconstruction.Check();
   tracker.Check();
+  head_pose.Check();
   solver.Check();
   if (!(window_margin_px >= 0) || !std::isfinite(window_margin_px)) {
     throw BadInput("pipeline options: window_margin_px", "must be finite and >= 0");
@@ -139,6 +140,8 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
     times_.track_s += SecondsSince(start);
   }
   start = Clock::now();
+  RefineHeadPoseInImages(rig_, tracker_, reconstruction_, pixels_, options_.head_pose,
+                         &result.tracked);
   tracker_.Commit(result.tracked);
   times_.track_s += SecondsSince(start);
 

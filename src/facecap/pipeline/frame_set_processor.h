@@ -17,6 +17,7 @@
 #include "facecap/detect/take_marker_detector.h"
 #include "facecap/face/face_model.h"
 #include "facecap/pipeline/expression_solver.h"
+#include "facecap/pipeline/head_pose_refinement.h"
 #include "facecap/pipeline/parallel_for.h"
 #include "facecap/recon/reconstruction.h"
 #include "facecap/track/tracker.h"
@@ -40,6 +41,8 @@ struct PipelineOptions {
     options.initial.icp.initial_gate_mm = 60.0;
     return options;
   }();
+  // The tracker's head pose refined against the rigid markers' detections in every image.
+  HeadPoseRefinementOptions head_pose;
   MuscleSolverOptions solver;
   // A search window holds the tracker's match sphere projected into the image plus this margin
   // (pixels): the marker's own radius in the image and the blur around it.

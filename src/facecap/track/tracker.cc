@@ -586,6 +586,20 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
   return result;
 }
 
+void Tracker::Repose(const Rigid3& rig_from_face, TrackedFrame* frame) const {
+  const Rigid3 face_from_rig = rig_from_face.Inverse();
+  const Rigid3 new_from_old_face = face_from_rig * frame->rig_from_face;
+  for (int m = 0; m < static_cast<int>(frame->markers.size()); ++m) {
+    TrackedMarker& marker = frame->markers[m];
+    if (!marker.valid()) continue;
+    marker.displacement_in_face = face_from_rig * marker.position_in_rig - neutral_in_face_[m];
+  }
+  for (Eigen::Vector3d& distractor : frame->distractors_in_face) {
+    distractor = new_from_old_face * distractor;
+  }
+  frame->rig_from_face = rig_from_face;
+}
+
 void Tracker::Commit(const TrackedFrame& result) {
   if (static_cast<int>(result.markers.size()) != layout_.size()) {
     throw BadInput("tracker: frame " + std::to_string(result.frame),

@@ -218,6 +218,13 @@ class Tracker {
 
   TrackerPrediction PredictNext() const;
 
+  // A labelled frame from Evaluate re-expressed under a better head pose (the pose refined in
+  // the images): the pose, every marker's displacement and the distractors follow it.
+  void Repose(const Rigid3& rig_from_face, TrackedFrame* frame) const;
+  // The template's neutral positions in the face frame, and its rigid markers.
+  std::span<const Eigen::Vector3d> neutral_in_face() const { return neutral_in_face_; }
+  std::span<const int> rigid_markers() const { return rigid_; }
+
   bool initialised() const { return initial_frame_ >= 0; }
   const MarkerTemplate& layout() const { return layout_; }
   const TrackerOptions& options() const { return options_; }
