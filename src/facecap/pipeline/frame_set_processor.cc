@@ -98,6 +98,20 @@ void FrameSetProcessor::Reconstruct(FrameSetResult* result) {
   result->points = static_cast<int>(points_in_rig_.size());
   result->reprojection_rms_px =
       points_in_rig_.empty() ? 0.0 : std::sqrt(sum_squares / points_in_rig_.size());
+  // The rays of the detections no point used, for the tracker's single-view lid recovery.
+  single_view_rays_.clear();
+  for (size_t c = 0; c < pixels_.size(); ++c) {
+    used_.assign(pixels_[c].size(), 0);
+    for (const ViewRef& view : reconstruction_.views) {
+      if (view.camera == static_cast<int>(c)) used_[view.detection] = 1;
+    }
+    const Camera& camera = rig_.cameras[c];
+    for (size_t d = 0; d < pixels_[c].size(); ++d) {
+      if (!used_[d]) {
+        single_view_rays_.push_back({camera.CenterInRig(), camera.PixelToRayInRig(pixels_[c][d])});
+      }
+    }
+  }
   result->detections_per_camera.clear();
   for (const auto& pixels : pixels_) {
     result->detections_per_camera.push_back(static_cast<int>(pixels.size()));
@@ -126,7 +140,7 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
   DetectAll(images, prediction.wants_full_frame ? nullptr : &prediction);
   Reconstruct(&result);
   auto start = Clock::now();
-  result.tracked = tracker_.Evaluate(frame, time_s, points_in_rig_);
+  result.tracked = tracker_.Evaluate(frame, time_s, points_in_rig_, single_view_rays_);
   times_.track_s += SecondsSince(start);
   // Window mode serves only when the kinematic prediction held (Case 1); otherwise the whole
   // images are examined, since the markers may lie outside the windows.
@@ -136,7 +150,7 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
     DetectAll(images, nullptr);
     Reconstruct(&result);
     start = Clock::now();
-    result.tracked = tracker_.Evaluate(frame, time_s, points_in_rig_);
+    result.tracked = tracker_.Evaluate(frame, time_s, points_in_rig_, single_view_rays_);
     times_.track_s += SecondsSince(start);
   }
   start = Clock::now();

@@ -72,6 +72,12 @@ struct RecoveryOptions {
   // canthi move little (a blink or a squint moves them 1-3 mm), and a spurious point a few
   // millimetres off (a lit fold of the lid) must not become the corner; one missing is better.
   double canthus_radius_mm = 5.0;
+  // A lid that no point shows, seen by one camera only (a lower lid steeper than 70 deg to the
+  // others when the eyes widen), is placed on that camera's ray through a detection no point
+  // used, where the ray meets the plane facing out of the face through the lid's neutral
+  // position, when that point lies within this distance of the lid's prediction and no other
+  // such ray's does (mm). The image fixes the lid's height, which the eye's status depends on.
+  double single_view_lid_radius_mm = 3.5;
   // At most this many candidates, nearest first, per eye or mouth.
   int max_candidates = 8;
   MouthSearchOptions mouth;  // Its orientation is set from the template's neutral hexagon.
@@ -140,7 +146,9 @@ struct TrackedMarker {
   Eigen::Vector3d position_in_rig = Eigen::Vector3d::Zero();
   // Position in the face frame minus the neutral position (mm).
   Eigen::Vector3d displacement_in_face = Eigen::Vector3d::Zero();
-  int point = -1;  // Index into the frame's points; -1 unless measured or recovered.
+  // Index into the frame's points; -1 unless measured or recovered (and -1 for a lid recovered
+  // on a single view's ray).
+  int point = -1;
 
   bool valid() const { return state != TrackedMarkerState::kMissing; }
 };
@@ -188,6 +196,13 @@ struct TrackingSummary {
 
 // The speed hook (issue 8 item 9): where the next frame's markers are expected, so that the
 // detector examines windows around their projections only (NOTES.md 7).
+// The viewing ray, in the rig frame, of a detection that no reconstructed point used: what a
+// marker seen by one camera only leaves of itself.
+struct SingleViewRay {
+  Eigen::Vector3d origin_in_rig = Eigen::Vector3d::Zero();
+  Eigen::Vector3d direction_in_rig = Eigen::Vector3d::UnitZ();  // Unit length.
+};
+
 struct TrackerPrediction {
   // True when the detector should examine the whole frame: before the initial stage and after a
   // discarded frame. Within a frame, when Case 1 does not serve the window-mode detections, the
@@ -211,8 +226,10 @@ class Tracker {
   // The result of one frame without changing the tracker's state, so that the pipeline can
   // evaluate window-mode detections, and when Case 1 did not serve, evaluate the full frame's
   // detections instead before committing one of them.
-  TrackedFrame Evaluate(int frame, double time_s,
-                        std::span<const Eigen::Vector3d> points_in_rig) const;
+  // `single_view_rays`: the detections no point used, for the lids' recovery
+  // (RecoveryOptions::single_view_lid_radius_mm).
+  TrackedFrame Evaluate(int frame, double time_s, std::span<const Eigen::Vector3d> points_in_rig,
+                        std::span<const SingleViewRay> single_view_rays = {}) const;
   // Makes `result` (from Evaluate on this tracker's current state) the latest frame.
   void Commit(const TrackedFrame& result);
 

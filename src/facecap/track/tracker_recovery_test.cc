@@ -122,5 +122,47 @@ TEST(TrackerRecoveryTest, AMissingLidWithoutACandidateIsReportedMissingNotInvent
   EXPECT_FALSE(frame.eye_recovered[1]);
 }
 
+// A lid no point shows (seen by one camera only) and moved 1.5 mm down its face: placed on that
+// camera's ray, at the ray's crossing of the plane facing out of the face through the lid's
+// neutral position; a second ray as near the prediction makes the choice ambiguous, and the lid
+// stays missing.
+TEST(TrackerRecoveryTest, ALidSeenByOneCameraIsPlacedOnItsRay) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  const int lower = layout.IndexOf("eye_left_lower");
+  Scenario scenario;
+  scenario.script.rig_from_face = SlowTurn;
+  scenario.script.hidden = [=](int m, int f) { return f == 10 && m == lower; };
+  scenario.script.extra_displacement = [=](int m, int f) {
+    return f == 10 && m == lower ? Eigen::Vector3d(0, -1.5, 0) : Eigen::Vector3d::Zero().eval();
+  };
+  const Eigen::Vector3d camera_in_rig(-200, 100, 0);
+  const auto ray_to = [&](const Eigen::Vector3d& target) {
+    return SingleViewRay{camera_in_rig, (target - camera_in_rig).normalized()};
+  };
+  for (const bool ambiguous : {false, true}) {
+    SCOPED_TRACE(ambiguous ? "two rays near the lid" : "one ray");
+    Tracker tracker(layout);
+    RunScenario(tracker, scenario, 9);
+    const ScriptedFrame truth = MakeScriptedFrame(layout, scenario.script, 10);
+    const Eigen::Vector3d lid_in_rig = truth.truth_in_rig[lower];
+    // The lid's ray, and a ray through a spurious blob 10 mm away (or 1 mm away).
+    std::vector<SingleViewRay> rays = {
+        ray_to(lid_in_rig), ray_to(lid_in_rig + truth.rig_from_face.rotation *
+                                                    Eigen::Vector3d(ambiguous ? 1.0 : 10.0, 0, 0))};
+    const TrackedFrame frame = tracker.Evaluate(10, 10 / 30.0, truth.points_in_rig, rays);
+    tracker.Commit(frame);
+    if (ambiguous) {
+      EXPECT_EQ(frame.markers[lower].state, TrackedMarkerState::kMissing);
+      EXPECT_FALSE(frame.eyes[0]);
+      continue;
+    }
+    ASSERT_EQ(frame.markers[lower].state, TrackedMarkerState::kRecovered);
+    EXPECT_LT((frame.markers[lower].position_in_rig - lid_in_rig).norm(), 1e-6);
+    EXPECT_TRUE(frame.eye_recovered[0]);
+    ASSERT_TRUE(frame.eyes[0]);
+    EXPECT_EQ(frame.eyes[0]->state, EyeState::kOpen);
+  }
+}
+
 }  // namespace
 }  // namespace facecap
