@@ -488,7 +488,15 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
         result.eye_recovered[e] = true;
       }
     }
-    if (point_of_marker[eye.inner_canthus] < 0 || point_of_marker[eye.outer_canthus] < 0) continue;
+    // The quadrangle's corners: the canthi where matched, else where they are predicted to be. A
+    // turned head hides the inner canthus in the hollow beside the nose (75-85 deg from every
+    // camera on the standard take) while the lids show; a canthus moves little, so its
+    // prediction serves as a corner (the canthus itself stays missing).
+    if (point_of_marker[eye.inner_canthus] < 0 && point_of_marker[eye.outer_canthus] < 0) continue;
+    const auto corner = [&](int canthus) {
+      return point_of_marker[canthus] >= 0 ? in_plane(point_of_marker[canthus])
+                                           : ProjectOntoFacePlane(expected_in_face(canthus));
+    };
     const int upper = point_of_marker[eye.upper_lid];
     const int lower = point_of_marker[eye.lower_lid];
     // The upper lid lies above the lower in the face frame: a prediction that says otherwise
@@ -505,8 +513,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     std::vector<Eigen::Vector2d> candidates;
     for (const int p : candidate_points) candidates.push_back(in_plane(p));
     const std::optional<EyeLids> lids =
-        FindEyeLids(in_plane(point_of_marker[eye.inner_canthus]),
-                    in_plane(point_of_marker[eye.outer_canthus]), candidates);
+        FindEyeLids(corner(eye.inner_canthus), corner(eye.outer_canthus), candidates);
     if (!lids) {
       // No convex quadrangle: a crossed pair is not trusted, the lids are reported missing.
       if (crossed) {

@@ -122,6 +122,34 @@ TEST(TrackerRecoveryTest, AMissingLidWithoutACandidateIsReportedMissingNotInvent
   EXPECT_FALSE(frame.eye_recovered[1]);
 }
 
+// The same jump of the lids with the inner canthus hidden (a turned head hides it beside the
+// nose): its prediction serves as the quadrangle's corner, and the canthus stays missing.
+TEST(TrackerRecoveryTest, LidsAreRecoveredWithAHiddenCanthusAtItsPrediction) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  const int upper = layout.IndexOf("eye_left_upper");
+  const int lower = layout.IndexOf("eye_left_lower");
+  const int inner = layout.Eye(Side::kLeft)->inner_canthus;
+  Scenario scenario;
+  scenario.script.rig_from_face = SlowTurn;
+  scenario.script.noise_mm = 0.05;
+  scenario.script.hidden = [=](int m, int f) { return f >= 8 && m == inner; };
+  scenario.script.extra_displacement = [=](int m, int f) {
+    if (f != 10) return Eigen::Vector3d::Zero().eval();
+    if (m == upper) return Eigen::Vector3d(0, -4.8, 0);
+    if (m == lower) return Eigen::Vector3d(0, 4.4, 0);
+    return Eigen::Vector3d::Zero().eval();
+  };
+  Tracker tracker(layout);
+  const auto [frame, truth] = RunScenario(tracker, scenario, 10);
+  EXPECT_EQ(frame.markers[inner].state, TrackedMarkerState::kMissing);
+  for (const int lid : {upper, lower}) {
+    ASSERT_EQ(frame.markers[lid].state, TrackedMarkerState::kRecovered) << lid;
+    EXPECT_EQ(truth.marker_of_point[frame.markers[lid].point], lid);
+  }
+  ASSERT_TRUE(frame.eyes[0]);
+  EXPECT_EQ(frame.eyes[0]->state, EyeState::kClosed);
+}
+
 // A lid no point shows (seen by one camera only) and moved 1.5 mm down its face: placed on that
 // camera's ray, at the ray's crossing of the plane facing out of the face through the lid's
 // neutral position; a second ray as near the prediction makes the choice ambiguous, and the lid
