@@ -33,6 +33,33 @@ constexpr int kOccluderFrames = 12;  // Within the 5-20 frames of issue 4.
 // Teeth in camera 0 count as visible (events.csv) from this many square pixels of them seen lit.
 constexpr double kTeethVisibleAreaPx = 12;
 constexpr int kDarkCameraFrames = 10;
+// Motion blur is drawn as passes spread over the exposure; a marker's image may move at most
+// this far between two passes (px), so that a fast turn smears it as a real exposure does
+// instead of printing overlapping copies of it (a 328 deg/s turn over the stress preset's 20 ms
+// moves a cheek marker some 13 px: its five passes drew a staircase of five copies).
+constexpr double kMaxBlurStepPx = 1.0;
+constexpr int kMaxPasses = 41;
+
+// The passes frame `t` needs (odd, at least `minimum`): the head's motion over the exposure
+// moves no marker's image more than kMaxBlurStepPx between two passes, in any camera.
+int PassesForMotion(const Rig& rig, const Performance& performance,
+                    const std::vector<Eigen::Vector3d>& markers_in_face, double t,
+                    double exposure_s, int minimum) {
+  if (exposure_s <= 0) return minimum;
+  const Rigid3 opening = performance.RigFromFaceAt(t - 0.5 * exposure_s);
+  const Rigid3 closing = performance.RigFromFaceAt(t + 0.5 * exposure_s);
+  double travel_px = 0;
+  for (const Camera& camera : rig.cameras) {
+    for (const Eigen::Vector3d& marker : markers_in_face) {
+      const std::optional<Eigen::Vector2d> a = camera.Project(opening * marker);
+      const std::optional<Eigen::Vector2d> b = camera.Project(closing * marker);
+      if (a && b) travel_px = std::max(travel_px, (*a - *b).norm());
+    }
+  }
+  int passes = std::max(minimum, static_cast<int>(std::ceil(travel_px / kMaxBlurStepPx)) + 1);
+  if (passes % 2 == 0) ++passes;
+  return std::min(passes, kMaxPasses);
+}
 
 // Van der Corput radical inverse: well spread sub-pixel offsets for any number of passes.
 float RadicalInverse(int index, int base) {
@@ -515,7 +542,8 @@ FaceTakeRenderer::FrameTruth FaceTakeRenderer::Render(int frame) {
               frame < s.dark_start + kDarkCameraFrames;
     s.rasterizers[c].BeginFrame();
   }
-  const int passes = s.options.passes;
+  const int passes = PassesForMotion(s.rig, s.performance, current.marker_positions, t,
+                                     s.options.exposure_s, s.options.passes);
   for (int k = 0; k < passes; ++k) {
     const int p = (k + passes / 2) % passes;  // The middle pass first.
     const double delta = ((p + 0.5) / passes - 0.5) * s.options.exposure_s;

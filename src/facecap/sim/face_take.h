@@ -16,10 +16,10 @@
 //   events.csv      frame,event,detail (stress: "teeth" for each run of frames camera 0 sees them)
 //   rig.yaml        the rig rendered
 //
-// Image formation per frame and camera: `passes` passes spread over the exposure with sub-pixel
-// jitter (anti-aliasing and motion blur); the middle one, at the frame time and unjittered, also
-// gives the truth visibility from its depth buffer; then the sensor (vignetting, defocus, shot and
-// read noise, 8 bits).
+// Image formation per frame and camera: `passes` passes (more in fast motion) spread over the
+// exposure with sub-pixel jitter (anti-aliasing and motion blur); the middle one, at the frame
+// time and unjittered, also gives the truth visibility from its depth buffer; then the sensor
+// (vignetting, defocus, shot and read noise, 8 bits).
 
 #include <cstdint>
 #include <filesystem>
@@ -42,7 +42,9 @@ struct FaceTakeOptions {
   FrameFormat format = FrameFormat::kVideo;
   Eigen::Vector3d target_in_rig = Eigen::Vector3d(200, 0, 800);
   // Passes per image (sub-pixel jitter and sub-frame time; odd) and the exposure they spread
-  // over. Three passes with the defocus blur hide the staircase of edges.
+  // over. Three passes with the defocus blur hide the staircase of edges; a frame whose head
+  // motion moves a marker's image more than a pixel between passes gets more (face_take.cc,
+  // kMaxBlurStepPx), so that motion blur is a smear. exposure_s = 0: no motion blur.
   int passes = 3;
   double exposure_s = 0.008;
   SensorOptions sensor;

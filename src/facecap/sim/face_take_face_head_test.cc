@@ -143,6 +143,7 @@ TEST(FaceTakeFaceHeadTest, StressPropsShowOnTheFaceHead) {
 TEST(FaceTakeFaceHeadTest, LipMarkersShowWholeOverTheMouthSlit) {
   Scene scene;
   scene.options.passes = 1;
+  scene.options.exposure_s = 0;
   scene.options.sensor.defocus_sigma_px = 0;
   scene.options.sensor.read_noise_dn = 0;
   scene.options.sensor.shot_noise_dn2_per_dn = 0;
@@ -188,6 +189,51 @@ TEST(FaceTakeFaceHeadTest, LipMarkersShowWholeOverTheMouthSlit) {
     }
   }
   EXPECT_GE(checked, 20);
+}
+
+// A fast turn smears each marker along its motion as a real exposure does: on a sharp,
+// noise-free image of the stress preset's fastest frame, the grey along a marker's path climbs
+// to the smear's height in a ramp, no step between neighbouring pixels above 0.23 of that
+// height (0.16-0.17 here). Five passes over the 13 px a cheek marker travels drew it as five
+// overlapping copies, a staircase with steps of 0.29-0.30 of the height.
+TEST(FaceTakeFaceHeadTest, AFastTurnSmearsTheMarkersInsteadOfPrintingCopies) {
+  Scene scene;
+  scene.options.sensor.defocus_sigma_px = 0;
+  scene.options.sensor.read_noise_dn = 0;
+  scene.options.sensor.shot_noise_dn2_per_dn = 0;
+  scene.options.sensor.vignetting = 0;
+  FaceTakeRenderer renderer(scene.rig, scene.performer, scene.options);
+  int fastest = 0;
+  for (int frame = 0; frame < scene.options.frames; ++frame) {
+    const double t = frame / scene.options.fps;
+    if (renderer.performance().AngularSpeedDegPerS(t) >
+        renderer.performance().AngularSpeedDegPerS(fastest / scene.options.fps))
+      fastest = frame;
+  }
+  ASSERT_GT(renderer.performance().AngularSpeedDegPerS(fastest / scene.options.fps), 250);
+  FaceTakeRenderer::FrameTruth truth;
+  for (int frame = 0; frame <= fastest; ++frame) truth = renderer.Render(frame);
+  const cv::Mat& image = truth.images[0];
+  const std::vector<PerformerMarker>& markers = scene.performer.markers();
+  int smears = 0;
+  for (size_t m = 0; m < markers.size(); ++m) {
+    if (truth.visible_fraction[0][m] < 1 || truth.view_angle_deg[0][m] > 40 ||
+        markers[m].group.rfind("cheek", 0) != 0)
+      continue;
+    // The row through the marker's centre (the turn is a yaw: the smear runs along the rows).
+    const int y = static_cast<int>(std::lround(truth.centre_px[0][m].y()));
+    const int x = static_cast<int>(std::lround(truth.centre_px[0][m].x()));
+    const cv::Mat row = image.row(y).colRange(std::max(0, x - 16), std::min(image.cols, x + 17));
+    double lowest = 255, highest = 0;
+    cv::minMaxLoc(row, &lowest, &highest);
+    int largest_step = 0;
+    for (int i = 1; i < row.cols; ++i)
+      largest_step =
+          std::max(largest_step, std::abs(row.at<uint8_t>(0, i) - row.at<uint8_t>(0, i - 1)));
+    EXPECT_LE(largest_step, 0.23 * (highest - lowest)) << markers[m].name;
+    ++smears;
+  }
+  EXPECT_GE(smears, 2);
 }
 
 }  // namespace
