@@ -2,10 +2,11 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
-#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <vector>
+
+#include "facecap/geometry/cauchy_weights.h"
 
 namespace facecap {
 namespace {
@@ -53,13 +54,10 @@ RigidPoseRefinement RefineRigidPose(const Rig& rig,
   if (!residuals) return result;
 
   Eigen::MatrixXd jacobian(2 * count, 6);
-  std::vector<double> norms(count);
+  std::vector<double> norms(count), weights(count);
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
-    // Cauchy weights from the current residuals.
     for (int n = 0; n < count; ++n) norms[n] = residuals->segment<2>(2 * n).norm();
-    std::vector<double> sorted = norms;
-    std::nth_element(sorted.begin(), sorted.begin() + count / 2, sorted.end());
-    const double scale = std::max(options.noise_px, 1.4826 * sorted[count / 2]);
+    CauchyWeights(norms, options.noise_px, 1.0, weights);
     // The Jacobian by central differences of each residual in the six step directions: the
     // projection with OpenCV's distortion has no short closed-form derivative.
     for (int k = 0; k < 6; ++k) {
@@ -77,11 +75,9 @@ RigidPoseRefinement RefineRigidPose(const Rig& rig,
     Eigen::Matrix<double, 6, 6> normal = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> gradient = Eigen::Matrix<double, 6, 1>::Zero();
     for (int n = 0; n < count; ++n) {
-      const double u = norms[n] / scale;
-      const double weight = 1.0 / (1.0 + u * u);
       const auto rows = jacobian.middleRows<2>(2 * n);
-      normal += weight * rows.transpose() * rows;
-      gradient += weight * rows.transpose() * residuals->segment<2>(2 * n);
+      normal += weights[n] * rows.transpose() * rows;
+      gradient += weights[n] * rows.transpose() * residuals->segment<2>(2 * n);
     }
     const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> solver(normal);
     if (solver.info() != Eigen::Success || !solver.isPositive()) return result;
