@@ -98,16 +98,18 @@ void FrameSetProcessor::Reconstruct(FrameSetResult* result) {
   result->points = static_cast<int>(points_in_rig_.size());
   result->reprojection_rms_px =
       points_in_rig_.empty() ? 0.0 : std::sqrt(sum_squares / points_in_rig_.size());
-  // The rays of the detections no point used, for the tracker's single-view lid recovery.
+  // The detections no point used, and their rays: for the tracker's single-view lid recovery
+  // and the head pose refinement.
+  used_by_points_.resize(pixels_.size());
+  for (size_t c = 0; c < pixels_.size(); ++c) used_by_points_[c].assign(pixels_[c].size(), 0);
+  for (const ViewRef& view : reconstruction_.views) {
+    used_by_points_[view.camera][view.detection] = 1;
+  }
   single_view_rays_.clear();
   for (size_t c = 0; c < pixels_.size(); ++c) {
-    used_.assign(pixels_[c].size(), 0);
-    for (const ViewRef& view : reconstruction_.views) {
-      if (view.camera == static_cast<int>(c)) used_[view.detection] = 1;
-    }
     const Camera& camera = rig_.cameras[c];
     for (size_t d = 0; d < pixels_[c].size(); ++d) {
-      if (!used_[d]) {
+      if (!used_by_points_[c][d]) {
         single_view_rays_.push_back({camera.CenterInRig(), camera.PixelToRayInRig(pixels_[c][d])});
       }
     }
@@ -154,8 +156,8 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
     times_.track_s += SecondsSince(start);
   }
   start = Clock::now();
-  RefineHeadPoseInImages(rig_, tracker_, reconstruction_, pixels_, options_.head_pose,
-                         &result.tracked);
+  RefineHeadPoseInImages(rig_, tracker_, reconstruction_, pixels_, used_by_points_,
+                         options_.head_pose, &result.tracked);
   tracker_.Commit(result.tracked);
   times_.track_s += SecondsSince(start);
 

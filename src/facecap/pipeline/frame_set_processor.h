@@ -115,8 +115,8 @@ class FrameSetProcessor {
   std::vector<std::vector<Eigen::Vector2d>> pixels_;
   std::vector<std::vector<MarkerDetection>> detections_;  // keep_details only.
   std::vector<std::vector<SearchWindow>> windows_;
+  std::vector<std::vector<char>> used_by_points_;  // [camera][detection]: in a point's views.
   std::vector<SingleViewRay> single_view_rays_;
-  std::vector<char> used_;
   FrameReconstruction reconstruction_;
   std::vector<Eigen::Vector3d> points_in_rig_;
   std::vector<double> previous_solve_;

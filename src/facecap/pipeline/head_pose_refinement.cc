@@ -27,15 +27,14 @@ void HeadPoseRefinementOptions::Check() const {
 int RefineHeadPoseInImages(const Rig& rig, const Tracker& tracker,
                            const FrameReconstruction& reconstruction,
                            std::span<const std::vector<Eigen::Vector2d>> pixels,
+                           std::span<const std::vector<char>> used_by_points,
                            const HeadPoseRefinementOptions& options, TrackedFrame* frame) {
   if (!options.enabled || !frame->labelled || frame->discarded) return 0;
   const int cameras = static_cast<int>(rig.cameras.size());
-  if (static_cast<int>(pixels.size()) != cameras) {
+  if (static_cast<int>(pixels.size()) != cameras ||
+      static_cast<int>(used_by_points.size()) != cameras) {
     throw BadInput("head pose refinement", "detections must have one list per camera");
   }
-  std::vector<std::vector<char>> used(cameras);
-  for (int c = 0; c < cameras; ++c) used[c].assign(pixels[c].size(), 0);
-  for (const ViewRef& view : reconstruction.views) used[view.camera][view.detection] = 1;
 
   const std::span<const Eigen::Vector3d> neutral = tracker.neutral_in_face();
   std::vector<RigidPoseObservation> observations;
@@ -57,7 +56,7 @@ int RefineHeadPoseInImages(const Rig& rig, const Tracker& tracker,
       int nearest = -1;
       double nearest_px = std::numeric_limits<double>::infinity(), second_px = nearest_px;
       for (size_t d = 0; d < pixels[c].size(); ++d) {
-        if (used[c][d]) continue;
+        if (used_by_points[c][d]) continue;
         const double distance = (pixels[c][d] - *projection).norm();
         if (distance < nearest_px) {
           second_px = nearest_px;

@@ -34,11 +34,13 @@ struct HeadPoseRefinementOptions {
 };
 
 // Refines `frame`'s pose (labelled, from `tracker`'s Evaluate on `reconstruction`'s points,
-// whose views index `pixels`) and re-expresses the frame under it (Tracker::Repose). Returns
-// the number of image observations used, 0 when the pose was left as it was.
+// whose views index `pixels`; used_by_points[camera][detection] is 1 for a detection in some
+// point's views) and re-expresses the frame under it (Tracker::Repose). Returns the number of
+// image observations used, 0 when the pose was left as it was.
 int RefineHeadPoseInImages(const Rig& rig, const Tracker& tracker,
                            const FrameReconstruction& reconstruction,
                            std::span<const std::vector<Eigen::Vector2d>> pixels,
+                           std::span<const std::vector<char>> used_by_points,
                            const HeadPoseRefinementOptions& options, TrackedFrame* frame);
 
 }  // namespace facecap

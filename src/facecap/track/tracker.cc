@@ -287,15 +287,15 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
   };
 
   // The second hypothesis of every marker and the last frame's distractors, under a pose.
-  std::vector<Eigen::Vector3d> neutral_in_rig, distractors_in_rig;
+  std::vector<Eigen::Vector3d> held_in_rig, distractors_in_rig;
   const auto clutter_under = [&](const Rigid3& rig_from_face) {
-    neutral_in_rig =
+    held_in_rig =
         PredictInRig(rig_from_face, neutral_in_face_, prediction.held_displacement_in_face);
     distractors_in_rig.clear();
     for (const Eigen::Vector3d& distractor : prediction.distractors_in_face) {
       distractors_in_rig.push_back(rig_from_face * distractor);
     }
-    return ExpectedClutter{neutral_in_rig, distractors_in_rig, options_.distractor_radius_mm};
+    return ExpectedClutter{held_in_rig, distractors_in_rig, options_.distractor_radius_mm};
   };
 
   const auto match_under = [&](const Rigid3& rig_from_face) {
@@ -554,24 +554,19 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       const Eigen::Vector3d predicted_in_rig = rig_from_face * expected_in_face(lid);
       const Eigen::Vector3d neutral_in_rig = rig_from_face * neutral_in_face_[lid];
       int near_rays = 0;
-      double nearest_mm = ray_radius_mm;
-      Eigen::Vector3d nearest_on_ray;
+      Eigen::Vector3d near_on_ray;
       for (const SingleViewRay& ray : single_view_rays) {
         const double facing = ray.direction_in_rig.dot(face_out_in_rig);
         if (std::abs(facing) < kMinRayFacing) continue;
         const double along = (neutral_in_rig - ray.origin_in_rig).dot(face_out_in_rig) / facing;
         if (along <= 0) continue;
         const Eigen::Vector3d on_ray = ray.origin_in_rig + along * ray.direction_in_rig;
-        const double distance = (on_ray - predicted_in_rig).norm();
-        if (distance >= ray_radius_mm) continue;
+        if ((on_ray - predicted_in_rig).norm() >= ray_radius_mm) continue;
         ++near_rays;
-        if (distance < nearest_mm) {
-          nearest_mm = distance;
-          nearest_on_ray = on_ray;
-        }
+        near_on_ray = on_ray;
       }
-      if (near_rays != 1) continue;
-      on_single_view_ray[lid] = nearest_on_ray;
+      if (near_rays != 1) continue;  // None, or ambiguous.
+      on_single_view_ray[lid] = near_on_ray;
       states[lid] = TrackedMarkerState::kRecovered;
       result.eye_recovered[e] = true;
     }
