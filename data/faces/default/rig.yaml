@@ -31,10 +31,10 @@ muscles:
       zone_angle_rad: 0.35, falloff_start_mm: 39.9, falloff_end_mm: 51.9, strength_mm: 6.0 }
   - { name: secondary_frontalis_right, attachment_mm: [ -22.00, 66.00, 72.70 ], insertion_mm: [ -38.00, 30.00, 79.25 ],
       zone_angle_rad: 0.35, falloff_start_mm: 39.9, falloff_end_mm: 51.9, strength_mm: 6.0 }
-  - { name: labii_nasi_left, attachment_mm: [ 20.00, -14.00, 79.73 ], insertion_mm: [ 20.00, -60.00, 67.29 ],
-      zone_angle_rad: 0.35, falloff_start_mm: 42.9, falloff_end_mm: 59.7, strength_mm: 6.0 }
-  - { name: labii_nasi_right, attachment_mm: [ -20.00, -14.00, 79.74 ], insertion_mm: [ -20.00, -60.00, 67.29 ],
-      zone_angle_rad: 0.35, falloff_start_mm: 42.9, falloff_end_mm: 59.7, strength_mm: 6.0 }
+  - { name: labii_nasi_left, attachment_mm: [ 20.00, -14.00, 79.73 ], insertion_mm: [ 20.00, -62.00, 85.42 ],
+      zone_angle_rad: 0.35, falloff_start_mm: 43.5, falloff_end_mm: 60.4, strength_mm: 6.0 }
+  - { name: labii_nasi_right, attachment_mm: [ -20.00, -14.00, 79.74 ], insertion_mm: [ -20.00, -62.00, 85.42 ],
+      zone_angle_rad: 0.35, falloff_start_mm: 43.5, falloff_end_mm: 60.4, strength_mm: 6.0 }
   - { name: inner_labii_nasi_left, attachment_mm: [ 9.00, -14.00, 85.52 ], insertion_mm: [ 12.00, -46.00, 99.67 ],
       zone_angle_rad: 0.35, falloff_start_mm: 31.6, falloff_end_mm: 45.1, strength_mm: 5.0 }
   - { name: inner_labii_nasi_right, attachment_mm: [ -9.00, -14.00, 85.49 ], insertion_mm: [ -12.00, -46.00, 99.90 ],

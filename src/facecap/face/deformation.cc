@@ -21,59 +21,88 @@ Eigen::Vector3d Rotate(const Eigen::Vector3d& p, const Eigen::Vector3d& point,
 
 }  // namespace
 
-FaceDeformer::FaceDeformer(const FaceModel& model) : model_(model) {
+FaceDeformer::Part FaceDeformer::MakePart(const FaceModel& model, std::vector<int> vertices) {
   const std::vector<Eigen::Vector3d>& neutral = model.neutral_mesh.vertices;
-  const int n = static_cast<int>(neutral.size());
+  const int n = static_cast<int>(vertices.size());
   const MuscleRig& rig = model.muscles;
+  Part part;
+  part.vertices = std::move(vertices);
+  const auto neutral_at = [&](int k) -> const Eigen::Vector3d& {
+    return neutral[part.vertices[k]];
+  };
   for (const LinearMuscle& muscle : rig.muscles) {
     Influence influence;
     std::vector<int> reach;
-    for (int v = 0; v < n; ++v) {
-      const Eigen::Vector3d d = WatersDisplacement(muscle, neutral[v]);
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector3d d = WatersDisplacement(muscle, neutral_at(k));
       if (d.squaredNorm() > 0.0) {
-        influence.vertices.push_back(v);
+        influence.vertices.push_back(k);
         influence.unit_displacements.push_back(d);
       }
-      if ((neutral[v] - muscle.attachment_mm).norm() <=
+      if ((neutral_at(k) - muscle.attachment_mm).norm() <=
           muscle.falloff_end_mm + kSequentialReachMarginMm) {
-        reach.push_back(v);
+        reach.push_back(k);
       }
     }
-    linear_.push_back(std::move(influence));
-    reach_.push_back(std::move(reach));
+    part.linear.push_back(std::move(influence));
+    part.reach.push_back(std::move(reach));
   }
 
   Turn jaw{rig.jaw.hinge_mm, rig.jaw.axis.normalized(), {}, {}};
-  for (int v = 0; v < n; ++v) {
-    const double w = JawWeight(rig.jaw, neutral[v]);
+  for (int k = 0; k < n; ++k) {
+    const double w = JawWeight(rig.jaw, neutral_at(k));
     if (w > 0.0) {
-      jaw.vertices.push_back(v);
+      jaw.vertices.push_back(k);
       jaw.unit_angles.push_back(w * rig.jaw.max_angle_rad);
     }
   }
-  turns_.push_back(std::move(jaw));
+  part.turns.push_back(std::move(jaw));
   for (const Eyelid* lid : {&rig.eyelid_left, &rig.eyelid_right}) {
     // EyelidAngle raises phi = atan2(q_y, q_z) for positive angles: a turn about -x.
     Turn turn{lid->center_mm, -Eigen::Vector3d::UnitX(), {}, {}};
-    for (int v = 0; v < n; ++v) {
-      const double angle = EyelidAngle(*lid, neutral[v]);
+    for (int k = 0; k < n; ++k) {
+      const double angle = EyelidAngle(*lid, neutral_at(k));
       if (angle != 0.0) {
-        turn.vertices.push_back(v);
+        turn.vertices.push_back(k);
         turn.unit_angles.push_back(angle);
       }
     }
-    turns_.push_back(std::move(turn));
+    part.turns.push_back(std::move(turn));
   }
-  for (const Turn& turn : turns_) {
+  for (const Turn& turn : part.turns) {
     Influence influence;
     influence.vertices = turn.vertices;
-    for (size_t k = 0; k < turn.vertices.size(); ++k) {
-      const Eigen::Vector3d& p = neutral[turn.vertices[k]];
-      influence.unit_displacements.push_back(Rotate(p, turn.point, turn.axis, turn.unit_angles[k]) -
+    for (size_t i = 0; i < turn.vertices.size(); ++i) {
+      const Eigen::Vector3d& p = neutral_at(turn.vertices[i]);
+      influence.unit_displacements.push_back(Rotate(p, turn.point, turn.axis, turn.unit_angles[i]) -
                                              p);
     }
-    linear_.push_back(std::move(influence));
+    part.linear.push_back(std::move(influence));
   }
+  return part;
+}
+
+FaceDeformer::FaceDeformer(const FaceModel& model) : model_(model) {
+  std::vector<int> all(model.neutral_mesh.vertices.size());
+  for (size_t v = 0; v < all.size(); ++v) all[v] = static_cast<int>(v);
+  mesh_ = MakePart(model, std::move(all));
+
+  std::vector<int> corners;  // Mesh vertices of the markers' triangles, each once.
+  std::vector<int> local_of_vertex(model.neutral_mesh.vertices.size(), -1);
+  for (const Marker& marker : model.layout.markers) {
+    const Eigen::Vector3i& triangle = model.neutral_mesh.triangles[marker.triangle];
+    Eigen::Vector3i local;
+    for (int corner = 0; corner < 3; ++corner) {
+      int& k = local_of_vertex[triangle[corner]];
+      if (k < 0) {
+        k = static_cast<int>(corners.size());
+        corners.push_back(triangle[corner]);
+      }
+      local[corner] = k;
+    }
+    marker_corners_.push_back(local);
+  }
+  marker_triangles_ = MakePart(model, std::move(corners));
 }
 
 void FaceDeformer::CheckSize(const Eigen::VectorXd& contractions) const {
@@ -86,16 +115,19 @@ void FaceDeformer::CheckSize(const Eigen::VectorXd& contractions) const {
   }
 }
 
-std::vector<Eigen::Vector3d> FaceDeformer::DeformVertices(const Eigen::VectorXd& contractions,
-                                                          DeformMode mode) const {
+std::vector<Eigen::Vector3d> FaceDeformer::DeformPart(const Part& part,
+                                                      const Eigen::VectorXd& contractions,
+                                                      DeformMode mode) const {
   CheckSize(contractions);
-  std::vector<Eigen::Vector3d> vertices = model_.neutral_mesh.vertices;
+  std::vector<Eigen::Vector3d> vertices;
+  vertices.reserve(part.vertices.size());
+  for (int v : part.vertices) vertices.push_back(model_.neutral_mesh.vertices[v]);
   const int muscle_count = static_cast<int>(model_.muscles.muscles.size());
   if (mode == DeformMode::kLinear) {
-    for (size_t j = 0; j < linear_.size(); ++j) {
+    for (size_t j = 0; j < part.linear.size(); ++j) {
       const double c = contractions[static_cast<int>(j)];
       if (c == 0.0) continue;
-      const Influence& influence = linear_[j];
+      const Influence& influence = part.linear[j];
       for (size_t k = 0; k < influence.vertices.size(); ++k) {
         vertices[influence.vertices[k]] += c * influence.unit_displacements[k];
       }
@@ -106,18 +138,36 @@ std::vector<Eigen::Vector3d> FaceDeformer::DeformVertices(const Eigen::VectorXd&
     const double c = contractions[j];
     if (c == 0.0) continue;
     const LinearMuscle& muscle = model_.muscles.muscles[j];
-    for (int v : reach_[j]) vertices[v] += c * WatersDisplacement(muscle, vertices[v]);
+    for (int k : part.reach[j]) vertices[k] += c * WatersDisplacement(muscle, vertices[k]);
   }
-  for (size_t t = 0; t < turns_.size(); ++t) {
+  for (size_t t = 0; t < part.turns.size(); ++t) {
     const double c = contractions[muscle_count + static_cast<int>(t)];
     if (c == 0.0) continue;
-    const Turn& turn = turns_[t];
+    const Turn& turn = part.turns[t];
     for (size_t k = 0; k < turn.vertices.size(); ++k) {
       Eigen::Vector3d& p = vertices[turn.vertices[k]];
       p = Rotate(p, turn.point, turn.axis, c * turn.unit_angles[k]);
     }
   }
   return vertices;
+}
+
+std::vector<Eigen::Vector3d> FaceDeformer::DeformVertices(const Eigen::VectorXd& contractions,
+                                                          DeformMode mode) const {
+  return DeformPart(mesh_, contractions, mode);
+}
+
+std::vector<Eigen::Vector3d> FaceDeformer::DeformMarkers(const Eigen::VectorXd& contractions,
+                                                         DeformMode mode) const {
+  const std::vector<Eigen::Vector3d> corners = DeformPart(marker_triangles_, contractions, mode);
+  std::vector<Eigen::Vector3d> markers;
+  markers.reserve(marker_corners_.size());
+  for (size_t m = 0; m < marker_corners_.size(); ++m) {
+    const Eigen::Vector3d& b = model_.layout.markers[m].barycentric;
+    const Eigen::Vector3i& k = marker_corners_[m];
+    markers.push_back(b[0] * corners[k[0]] + b[1] * corners[k[1]] + b[2] * corners[k[2]]);
+  }
+  return markers;
 }
 
 DeformedFace FaceDeformer::Deform(const Eigen::VectorXd& contractions, DeformMode mode) const {

@@ -42,9 +42,17 @@ class FaceDeformer {
   std::vector<Eigen::Vector3d> DeformVertices(const Eigen::VectorXd& contractions,
                                               DeformMode mode) const;
 
+  // The markers' positions alone, in layout order: Deform's marker_positions, at a small part
+  // of its cost. In both modes a vertex moves by its own position only, so deforming just the
+  // vertices of the markers' triangles gives the same positions (the sequential muscle fit
+  // evaluates this many times a frame).
+  std::vector<Eigen::Vector3d> DeformMarkers(const Eigen::VectorXd& contractions,
+                                             DeformMode mode) const;
+
   const FaceModel& model() const { return model_; }
 
  private:
+  // Vertex indices below are into a Part's `vertices`.
   struct Influence {  // Vertices a part of the rig moves and their displacement at c = 1.
     std::vector<int> vertices;
     std::vector<Eigen::Vector3d> unit_displacements;
@@ -55,13 +63,25 @@ class FaceDeformer {
     std::vector<int> vertices;
     std::vector<double> unit_angles;
   };
+  // The rig's action on a set of mesh vertices (all of them, or the markers' triangles').
+  struct Part {
+    std::vector<int> vertices;            // Mesh vertex indices.
+    std::vector<Influence> linear;        // One per contraction entry.
+    std::vector<std::vector<int>> reach;  // Per muscle: vertices it may reach in sequence.
+    std::vector<Turn> turns;              // Jaw, eyelid left, eyelid right.
+  };
 
+  static Part MakePart(const FaceModel& model, std::vector<int> vertices);
   void CheckSize(const Eigen::VectorXd& contractions) const;
+  // The deformed positions of `part.vertices`, in that order.
+  std::vector<Eigen::Vector3d> DeformPart(const Part& part, const Eigen::VectorXd& contractions,
+                                          DeformMode mode) const;
 
   const FaceModel& model_;
-  std::vector<Influence> linear_;        // One per contraction entry.
-  std::vector<std::vector<int>> reach_;  // Per muscle: vertices it may reach in sequence.
-  std::vector<Turn> turns_;              // Jaw, eyelid left, eyelid right.
+  Part mesh_;
+  Part marker_triangles_;
+  // Per marker: its triangle's corners as indices into marker_triangles_.vertices.
+  std::vector<Eigen::Vector3i> marker_corners_;
 };
 
 // Convenience for a single deformation (builds a FaceDeformer).

@@ -243,6 +243,59 @@ TEST_F(DefaultFace, MarkerBasisHasFullColumnRankAndMatchesDeformation) {
   }
 }
 
+// The markers alone, deformed on their triangles' vertices only, land where the whole mesh's
+// deformation puts them, in both modes and with every part of the rig acting.
+TEST_F(DefaultFace, DeformMarkersEqualsTheWholeDeformation) {
+  const Eigen::VectorXd lower = ContractionLowerBounds(model_->muscles);
+  const Eigen::VectorXd upper = ContractionUpperBounds(model_->muscles);
+  std::mt19937 random(5);
+  for (DeformMode mode : kModes) {
+    for (int trial = 0; trial < 4; ++trial) {
+      Eigen::VectorXd c(lower.size());
+      for (int j = 0; j < c.size(); ++j) {
+        c[j] = std::uniform_real_distribution<double>(lower[j], upper[j])(random);
+      }
+      const DeformedFace face = deformer_->Deform(c, mode);
+      const std::vector<Eigen::Vector3d> markers = deformer_->DeformMarkers(c, mode);
+      ASSERT_EQ(markers.size(), face.marker_positions.size());
+      const DeformedFace neutral = deformer_->Deform(Zero(), mode);
+      double moved = 0;
+      for (size_t m = 0; m < markers.size(); ++m) {
+        EXPECT_LT((markers[m] - face.marker_positions[m]).norm(), 1e-12)
+            << model_->layout.markers[m].name;
+        moved = std::max(moved, (markers[m] - neutral.marker_positions[m]).norm());
+      }
+      EXPECT_GT(moved, 3.0) << "the contractions move the markers";
+    }
+  }
+  EXPECT_THROW(deformer_->DeformMarkers(Eigen::VectorXd::Zero(3), DeformMode::kLinear), Error);
+}
+
+// A muscle the markers cannot see cannot be solved for (NOTES.md 5.1): each muscle moves some
+// marker by at least 60% of the most it moves any point of the skin. (Labii nasi's insertion
+// once lay 20 mm inside the head, so that its zone met the skin beside the mouth only at the
+// edge of its cone: it moved the lip's inside 5 mm and no marker more than 1 mm.)
+TEST_F(DefaultFace, EveryMuscleMovesAMarkerAsFarAsItMovesTheSkin) {
+  const std::vector<std::string> names = ContractionNames(model_->muscles);
+  const DeformedFace neutral = deformer_->Deform(Zero(), DeformMode::kLinear);
+  for (size_t j = 0; j < model_->muscles.muscles.size(); ++j) {
+    Eigen::VectorXd c = Zero();
+    c[static_cast<int>(j)] = 1.0;
+    const DeformedFace face = deformer_->Deform(c, DeformMode::kLinear);
+    double skin = 0, marker = 0;
+    for (size_t v = 0; v < face.vertices.size(); ++v) {
+      // The outer skin only: the mouth's inside faces away from the cameras.
+      if (neutral.vertex_normals[v].z() <= 0.3) continue;
+      skin = std::max(skin, (face.vertices[v] - neutral.vertices[v]).norm());
+    }
+    for (size_t m = 0; m < face.marker_positions.size(); ++m) {
+      marker = std::max(marker, (face.marker_positions[m] - neutral.marker_positions[m]).norm());
+    }
+    EXPECT_GE(marker, 0.6 * skin) << names[j] << ": skin " << skin << " mm, marker " << marker;
+    EXPECT_GT(marker, 2.0) << names[j];
+  }
+}
+
 TEST_F(DefaultFace, ContractionNamesAndBoundsFollowTheRig) {
   const std::vector<std::string> names = ContractionNames(model_->muscles);
   ASSERT_EQ(static_cast<int>(names.size()), ContractionCount(model_->muscles));
