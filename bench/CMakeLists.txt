@@ -14,6 +14,7 @@ facecap_benchmark(detect_bench DEPS facecap_detect_baseline facecap_io)
 facecap_benchmark(tracker_bench DEPS facecap_track_testing)
 facecap_benchmark(pipeline_bench DEPS facecap_pipeline)
 facecap_benchmark(solver_bench DEPS facecap_face facecap_geometry Ceres::ceres)
+facecap_benchmark(expression_bench DEPS facecap_pipeline)
 facecap_benchmark(simulate_bench DEPS facecap_sim)
 
 get_property(benchmarks GLOBAL PROPERTY FACECAP_BENCHMARKS)

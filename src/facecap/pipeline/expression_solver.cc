@@ -20,8 +20,20 @@ bool IsLidMarker(const Marker& marker) {
 
 }  // namespace
 
-ExpressionSolver::ExpressionSolver(const FaceModel& model, const MuscleSolverOptions& options)
+void ExpressionSolverOptions::Check() const {
+  bounds.Check();
+  const std::string where = "ExpressionSolverOptions";
+  if (max_sequential_steps < 1) {
+    throw BadInput(where + ": field 'max_sequential_steps'", "must be >= 1");
+  }
+  if (!(step_tolerance > 0.0) || !std::isfinite(step_tolerance)) {
+    throw BadInput(where + ": field 'step_tolerance'", "must be a finite number > 0");
+  }
+}
+
+ExpressionSolver::ExpressionSolver(const FaceModel& model, const ExpressionSolverOptions& options)
     : contraction_names_(ContractionNames(model.muscles)),
+      options_((options.Check(), options)),
       solver_(
           [&] {
             Eigen::MatrixXd basis = MarkerBasis(model);
@@ -31,13 +43,15 @@ ExpressionSolver::ExpressionSolver(const FaceModel& model, const MuscleSolverOpt
             }
             return basis;
           }(),
-          options),
+          options.bounds),
+      deformer_(model),
+      neutral_markers_(deformer_.DeformMarkers(
+          Eigen::VectorXd::Zero(ContractionCount(model.muscles)), DeformMode::kSequential)),
       mouth_open_(MouthOpenIndex(model.muscles)),
       eyelid_({EyelidLeftIndex(model.muscles), EyelidRightIndex(model.muscles)}) {
   for (const Marker& marker : model.layout.markers) lid_marker_.push_back(IsLidMarker(marker));
 
   // The ratio curve of each eye under its eyelid alone, as the simulator deforms (sequential).
-  const FaceDeformer deformer(model);
   const std::array<std::string, 2> sides = {"eye_left", "eye_right"};
   for (int eye = 0; eye < 2; ++eye) {
     int upper = -1, lower = -1;
@@ -51,8 +65,9 @@ ExpressionSolver::ExpressionSolver(const FaceModel& model, const MuscleSolverOpt
     const auto lid_distance = [&](double closure) {
       Eigen::VectorXd contractions = Eigen::VectorXd::Zero(ContractionCount(model.muscles));
       contractions[eyelid_[eye]] = closure;
-      const DeformedFace face = deformer.Deform(contractions, DeformMode::kSequential);
-      return (face.marker_positions[upper] - face.marker_positions[lower]).norm();
+      const std::vector<Eigen::Vector3d> markers =
+          deformer_.DeformMarkers(contractions, DeformMode::kSequential);
+      return (markers[upper] - markers[lower]).norm();
     };
     const double neutral = lid_distance(0.0);
     for (int i = 0; i < kClosureSamples; ++i) {
@@ -92,9 +107,16 @@ ExpressionFrame ExpressionSolver::Solve(std::span<const Eigen::Vector3d> displac
     seen[m] = marker_seen[m] && !lid_marker_[m];
   }
   ExpressionFrame frame;
-  frame.solve = solver_.Solve(g, std::span<const bool>(seen.get(), markers), previous);
+  const std::span<const bool> fitted(seen.get(), markers);
+  frame.solve = solver_.Solve(g, fitted, previous);
   frame.contractions = Eigen::VectorXd::Constant(static_cast<int>(contraction_names_.size()),
                                                  std::numeric_limits<double>::quiet_NaN());
+  for (int eye = 0; eye < 2; ++eye) {
+    if (eye_ratios[eye]) frame.contractions[eyelid_[eye]] = EyelidClosure(eye, *eye_ratios[eye]);
+  }
+  if (frame.solve.ok() && options_.deformation == DeformMode::kSequential) {
+    FitSequential(g, fitted, frame.contractions, previous, &frame);
+  }
   if (frame.solve.ok()) {
     // A muscle the markers in view do not determine was only held at its previous value: it is
     // reported unknown (NaN), not as a measurement.
@@ -102,10 +124,52 @@ ExpressionFrame ExpressionSolver::Solve(std::span<const Eigen::Vector3d> displac
       if (frame.solve.determined[j]) frame.contractions[j] = frame.solve.contractions[j];
     }
   }
-  for (int eye = 0; eye < 2; ++eye) {
-    if (eye_ratios[eye]) frame.contractions[eyelid_[eye]] = EyelidClosure(eye, *eye_ratios[eye]);
-  }
   return frame;
+}
+
+void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const bool> fitted,
+                                     const Eigen::VectorXd& eyelids,
+                                     std::span<const double> previous,
+                                     ExpressionFrame* frame) const {
+  const int markers = marker_count();
+  const Eigen::MatrixXd& basis = solver_.solver().design();
+  // The full contraction vector the deformer takes: the solve's, the eyelids as read (they move
+  // the skin next to the lids last, after the muscles), 0 where unknown.
+  Eigen::VectorXd full = Eigen::VectorXd::Zero(static_cast<int>(contraction_names_.size()));
+  for (int eye = 0; eye < 2; ++eye) {
+    if (std::isfinite(eyelids[eyelid_[eye]])) full[eyelid_[eye]] = eyelids[eyelid_[eye]];
+  }
+  const int n = static_cast<int>(frame->solve.contractions.size());
+  // Sequential displacements at `c`, and their squared misfit to g over the fitted markers.
+  Eigen::VectorXd displacement(3 * markers);
+  const auto evaluate = [&](const Eigen::VectorXd& c) {
+    full.head(n) = c;
+    const std::vector<Eigen::Vector3d> moved =
+        deformer_.DeformMarkers(full, DeformMode::kSequential);
+    double misfit2 = 0;
+    for (int m = 0; m < markers; ++m) {
+      displacement.segment<3>(3 * m) = moved[m] - neutral_markers_[m];
+      if (fitted[m])
+        misfit2 += (displacement.segment<3>(3 * m) - g.segment<3>(3 * m)).squaredNorm();
+    }
+    return misfit2;
+  };
+  double misfit2 = evaluate(frame->solve.contractions);
+  for (int step = 0; step < options_.max_sequential_steps; ++step) {
+    const Eigen::VectorXd departure = displacement - basis * frame->solve.contractions;
+    MuscleSolve next = solver_.Solve(g - departure, fitted, previous);
+    if (!next.ok()) break;
+    const double change = (next.contractions - frame->solve.contractions).cwiseAbs().maxCoeff();
+    const double next_misfit2 = evaluate(next.contractions);
+    // The chord step can overshoot where the model bends hard; a step that fits worse ends it.
+    if (next_misfit2 > misfit2 && change > options_.step_tolerance) break;
+    frame->solve = std::move(next);
+    frame->sequential_steps = step + 1;
+    misfit2 = next_misfit2;
+    if (change <= options_.step_tolerance) break;
+  }
+  frame->solve.residual_rms_mm =
+      frame->solve.markers_seen > 0 ? std::sqrt(misfit2 / frame->solve.markers_seen) : 0.0;
 }
 
 }  // namespace facecap

@@ -5,6 +5,17 @@
 // g = face-frame displacements of the markers from their neutral positions and M = MarkerBasis
 // of the model, then the eyelid closures from the eye status ratios (NOTES.md 5.2).
 //
+// Eq. 3 is linear in c; the face the muscles deform in Parke and Waters' code, and in the
+// simulator, applies them one after another (NOTES.md 5.1), so that muscles acting together
+// move the skin differently from the sum of their single actions. The linear solve then takes
+// that difference for contractions of other muscles (labii nasi pressed to its -0.25 bound by a
+// smile and an open mouth). With `deformation` kSequential the solve goes on to fit the
+// sequential model: the chord method, each step the same bounded least squares with M on
+// g - h(c_k), h(c) = sequential(c) - neutral - M c the model's departure from linear at the last
+// estimate, until the contractions change by less than `step_tolerance`. Its fixed point fits
+// the sequential model exactly when the markers are exact, and each step is one warm-started
+// solve of the linear problem.
+//
 // The lid markers are left out of the least squares: the eyelids are not columns of M (the
 // paper's solve has no eyelids), so a blink would otherwise be explained by the brow and cheek
 // muscles. Their closure is read from the ratio d_e'/d_e instead, through the model's own
@@ -17,14 +28,28 @@
 #include <string>
 #include <vector>
 
+#include "facecap/face/deformation.h"
 #include "facecap/face/eye_status.h"
 #include "facecap/face/face_model.h"
 #include "facecap/face/muscle_solver.h"
 
 namespace facecap {
 
+struct ExpressionSolverOptions {
+  MuscleSolverOptions bounds;
+  // The deformation the contractions explain the markers by: kLinear is Eq. 3's solve alone.
+  DeformMode deformation = DeformMode::kSequential;
+  int max_sequential_steps = 20;
+  double step_tolerance = 1e-4;  // Largest change of a contraction between two steps.
+
+  void Check() const;  // Throws facecap::Error (kBadInput) when a value is out of range.
+};
+
 struct ExpressionFrame {
-  MuscleSolve solve;  // Muscles then the mouth opening (M's columns).
+  // Muscles then the mouth opening (M's columns). residual_rms_mm is that of the deformation
+  // fitted; kkt_residual that of the last linear solve.
+  MuscleSolve solve;
+  int sequential_steps = 0;  // Linear solves after the first (kSequential).
   // ContractionNames order: muscles, mouth_open, eyelid_left, eyelid_right. NaN where unknown
   // (a failed solve; an eye whose lids are not both tracked).
   Eigen::VectorXd contractions;
@@ -32,9 +57,9 @@ struct ExpressionFrame {
 
 class ExpressionSolver {
  public:
-  // Throws facecap::Error (kBadInput) naming the model when M lacks full column rank without
-  // the lid markers (a muscle that moves no other marker).
-  explicit ExpressionSolver(const FaceModel& model, const MuscleSolverOptions& options = {});
+  // `model` must outlive the solver. Throws facecap::Error (kBadInput) naming the model when M
+  // lacks full column rank without the lid markers (a muscle that moves no other marker).
+  explicit ExpressionSolver(const FaceModel& model, const ExpressionSolverOptions& options = {});
 
   // displacement_in_face[m], marker_seen[m]: per layout marker. eye_ratios: d_e'/d_e of the
   // subject's left and right eye, when known. previous: the last frame's solve (warm start), or
@@ -51,9 +76,18 @@ class ExpressionSolver {
   int marker_count() const { return static_cast<int>(lid_marker_.size()); }
 
  private:
+  // The chord iteration on the sequential model from frame->solve (the linear solve), over the
+  // `fitted` markers, with `eyelids` (ContractionNames order; NaN unknown) applied last.
+  void FitSequential(const Eigen::VectorXd& g, std::span<const bool> fitted,
+                     const Eigen::VectorXd& eyelids, std::span<const double> previous,
+                     ExpressionFrame* frame) const;
+
   std::vector<std::string> contraction_names_;
   std::vector<bool> lid_marker_;
+  ExpressionSolverOptions options_;
   MuscleSolver solver_;
+  FaceDeformer deformer_;
+  std::vector<Eigen::Vector3d> neutral_markers_;
   int mouth_open_ = 0;
   std::array<int, 2> eyelid_ = {0, 0};
   // Per eye: lid distance ratio at closures 0, 1/(n-1), ..., 1.

@@ -22,7 +22,9 @@ FaceModel* ExpressionSolverTest::model_ = nullptr;
 // g = M c exactly, with c inside the bounds: the solve gives c back, whichever markers are seen
 // (the lid markers never count).
 TEST_F(ExpressionSolverTest, RecoversContractionsOfTheLinearModel) {
-  const ExpressionSolver solver(*model_);
+  ExpressionSolverOptions options;
+  options.deformation = DeformMode::kLinear;
+  const ExpressionSolver solver(*model_, options);
   const Eigen::MatrixXd basis = MarkerBasis(*model_);
   Eigen::VectorXd truth(basis.cols());
   for (int j = 0; j < truth.size(); ++j) truth[j] = 0.05 + 0.9 * ((j * 37) % 17) / 17.0;
@@ -52,6 +54,55 @@ TEST_F(ExpressionSolverTest, RecoversContractionsOfTheLinearModel) {
   EXPECT_TRUE(std::isnan(some.contractions[EyelidLeftIndex(model_->muscles)]));
   EXPECT_DOUBLE_EQ(some.contractions[MouthOpenIndex(model_->muscles)],
                    some.solve.contractions[MouthOpenIndex(model_->muscles)]);
+}
+
+// Markers of the sequential model (as the simulator deforms): the linear solve alone misreads
+// the muscles acting together; the sequential fit gives them back, with the markers the lids
+// move (the eyelids act last) and some markers unseen.
+TEST_F(ExpressionSolverTest, FitsTheSequentialModelWhereTheLinearSolveMisses) {
+  const FaceDeformer deformer(*model_);
+  Eigen::VectorXd truth = Eigen::VectorXd::Zero(ContractionCount(model_->muscles));
+  const std::vector<std::string> names = ContractionNames(model_->muscles);
+  for (size_t j = 0; j < names.size(); ++j) {
+    if (names[j].rfind("zygomatic_major", 0) == 0) truth[j] = 0.8;
+    if (names[j].rfind("frontalis_inner", 0) == 0) truth[j] = 0.6;
+    if (names[j].rfind("lateral_corrugator", 0) == 0) truth[j] = 0.5;
+    if (names[j].rfind("labii_nasi", 0) == 0) truth[j] = 0.3;
+  }
+  truth[MouthOpenIndex(model_->muscles)] = 0.5;
+  truth[EyelidLeftIndex(model_->muscles)] = 0.7;
+  const std::vector<Eigen::Vector3d> neutral =
+      deformer.DeformMarkers(Eigen::VectorXd::Zero(truth.size()), DeformMode::kSequential);
+  const std::vector<Eigen::Vector3d> moved = deformer.DeformMarkers(truth, DeformMode::kSequential);
+  const int markers = static_cast<int>(moved.size());
+  std::vector<Eigen::Vector3d> displacements(markers);
+  for (int m = 0; m < markers; ++m) displacements[m] = moved[m] - neutral[m];
+  std::unique_ptr<bool[]> seen(new bool[markers]);
+  for (int m = 0; m < markers; ++m) seen[m] = m != 3 && m != 30;
+  const int upper = *model_->layout.Find("eye_left_upper_lid");
+  const int lower = *model_->layout.Find("eye_left_lower_lid");
+  const std::array<std::optional<double>, 2> ratios = {
+      (moved[upper] - moved[lower]).norm() / (neutral[upper] - neutral[lower]).norm(),
+      std::nullopt};
+  const int n = MouthOpenIndex(model_->muscles) + 1;
+
+  ExpressionSolverOptions linear_options;
+  linear_options.deformation = DeformMode::kLinear;
+  const ExpressionFrame linear = ExpressionSolver(*model_, linear_options)
+                                     .Solve(displacements, {seen.get(), size_t(markers)}, ratios);
+  ASSERT_TRUE(linear.solve.ok());
+  EXPECT_GT((linear.solve.contractions - truth.head(n)).cwiseAbs().maxCoeff(), 0.05)
+      << "the models differ enough for the test to tell them apart";
+
+  const ExpressionFrame sequential =
+      ExpressionSolver(*model_).Solve(displacements, {seen.get(), size_t(markers)}, ratios);
+  ASSERT_TRUE(sequential.solve.ok());
+  EXPECT_GT(sequential.sequential_steps, 1);
+  // To the step tolerance (1e-4), far below what marker noise makes of a contraction.
+  EXPECT_LT((sequential.solve.contractions - truth.head(n)).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT(sequential.solve.residual_rms_mm, 1e-3);
+  EXPECT_GT(linear.solve.residual_rms_mm, 0.1) << "residual_rms_mm is of the model fitted";
+  EXPECT_NEAR(sequential.contractions[EyelidLeftIndex(model_->muscles)], 0.7, 0.01);
 }
 
 // The eyelid closure read from the lid ratio inverts the sequential deformation.

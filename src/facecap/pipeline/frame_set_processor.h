@@ -43,7 +43,7 @@ struct PipelineOptions {
   }();
   // The tracker's head pose refined against the rigid markers' detections in every image.
   HeadPoseRefinementOptions head_pose;
-  MuscleSolverOptions solver;
+  ExpressionSolverOptions solver;
   // A search window holds the tracker's match sphere projected into the image plus this margin
   // (pixels): the marker's own radius in the image and the blur around it.
   double window_margin_px = 6.0;

@@ -14,13 +14,13 @@
 #include <nlohmann/json.hpp>
 
 #include "facecap/face/face_model.h"
-#include "facecap/face/muscle_solver.h"
 #include "facecap/io/marker_trajectories.h"
+#include "facecap/pipeline/expression_solver.h"
 
 namespace facecap {
 
 struct SolveMarkersOptions {
-  MuscleSolverOptions solver;
+  ExpressionSolverOptions solver;
   // markers.csv only: the frame rate when time_s does not give one (a single frame).
   double fps = 30;
   void Check() const;
