@@ -57,11 +57,33 @@ void MuscleSolverOptions::Check() const {
                    "need finite lower <= 0 <= upper (the neutral face, c = 0, is feasible)");
   }
   if (max_iterations < 1) throw BadInput(where + ": field 'max_iterations'", "must be >= 1");
+  if (!(max_standard_error_per_mm > 0.0) || !std::isfinite(max_standard_error_per_mm)) {
+    throw BadInput(where + ": field 'max_standard_error_per_mm'", "must be a finite number > 0");
+  }
 }
 
 MuscleSolver::MuscleSolver(Eigen::MatrixXd displacement_basis, const MuscleSolverOptions& options)
     : anchored_solver_(MakeSolver(displacement_basis, options, /*anchored=*/true)),
-      solver_(MakeSolver(std::move(displacement_basis), options, /*anchored=*/false)) {}
+      solver_(MakeSolver(std::move(displacement_basis), options, /*anchored=*/false)),
+      max_standard_error_per_mm_(options.max_standard_error_per_mm) {}
+
+void MuscleSolver::StandardErrors(std::span<const bool> marker_seen, MuscleSolve* result) const {
+  const Eigen::MatrixXd& basis = solver_.design();
+  const int n = contractions();
+  Eigen::MatrixXd normal = kAnchorWeightMm * kAnchorWeightMm * Eigen::MatrixXd::Identity(n, n);
+  for (int i = 0; i < markers(); ++i) {
+    if (!marker_seen.empty() && !marker_seen[i]) continue;
+    const auto rows = basis.middleRows<3>(3 * i);
+    normal.selfadjointView<Eigen::Lower>().rankUpdate(rows.transpose());
+  }
+  const Eigen::MatrixXd covariance =
+      normal.selfadjointView<Eigen::Lower>().llt().solve(Eigen::MatrixXd::Identity(n, n));
+  result->standard_error_per_mm.resize(n);
+  for (int j = 0; j < n; ++j) {
+    result->standard_error_per_mm[j] = std::sqrt(covariance(j, j));
+    result->determined[j] = result->standard_error_per_mm[j] <= max_standard_error_per_mm_;
+  }
+}
 
 MuscleSolve MuscleSolver::Solve(const Eigen::VectorXd& displacements_mm,
                                 std::span<const bool> marker_seen,
@@ -73,6 +95,7 @@ MuscleSolve MuscleSolver::Solve(const Eigen::VectorXd& displacements_mm,
   }
   MuscleSolve result;
   result.determined.assign(contractions(), true);
+  StandardErrors(marker_seen, &result);
   BoundedLeastSquaresSummary summary;
   if (marker_seen.empty()) {
     result.markers_seen = markers();
@@ -84,14 +107,6 @@ MuscleSolve MuscleSolver::Solve(const Eigen::VectorXd& displacements_mm,
       for (int axis = 0; axis < 3; ++axis) row_weights[3 * i + axis] = marker_seen[i] ? 1 : 0;
     }
     summary = solver_.Solve(displacements_mm, row_weights, previous_contractions);
-    // 20% of the norm: 4% of the squared norm.
-    const Eigen::MatrixXd& basis = solver_.design();
-    for (int j = 0; j < contractions(); ++j) {
-      double seen_norm2 = 0;
-      for (int r = 0; r < solver_.rows(); ++r)
-        seen_norm2 += row_weights[r] * basis(r, j) * basis(r, j);
-      result.determined[j] = seen_norm2 >= 0.04 * basis.col(j).squaredNorm();
-    }
     if (summary.status == BoundedLeastSquaresStatus::kRankDeficient && result.markers_seen > 0) {
       // Some muscles move no seen marker (a side of the face out of view): they are held near
       // the previous frame's contractions (else the neutral 0) by the anchor rows, the others

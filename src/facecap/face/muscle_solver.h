@@ -20,6 +20,11 @@ struct MuscleSolverOptions {
   double mouth_opening_lower = -0.01;
   double mouth_opening_upper = 1.0;
   int max_iterations = 200;
+  // A contraction counts as determined by the seen markers when its standard error is at most
+  // this, in contraction per millimetre of marker noise: with every marker of the default face
+  // seen the largest is 0.26; a muscle whose one telling marker is hidden, and that only moves
+  // the others by a fifth as much, reaches 1 and more.
+  double max_standard_error_per_mm = 0.5;
 
   void Check() const;  // Throws facecap::Error (kBadInput) when a value is out of range.
 };
@@ -35,8 +40,11 @@ struct MuscleSolve {
   // The seen markers did not determine every muscle: those they do not were held near the
   // previous frame's contractions (see MuscleSolver::Solve).
   bool anchored = false;
-  // Per contraction: whether the seen markers determine it, i.e. carry at least 20% of the
-  // displacement (by norm) that it gives all markers. All true when every marker is seen.
+  // Per contraction: the standard error of the unconstrained least squares over the seen
+  // markers, sqrt([(M_s^T M_s + 0.01^2 I)^-1]_jj) (contraction per mm of isotropic marker noise;
+  // the anchor rows' 0.01 mm only tell when a muscle moves no seen marker: it reads 100), and
+  // whether it is at most MuscleSolverOptions::max_standard_error_per_mm.
+  std::vector<double> standard_error_per_mm;
   std::vector<bool> determined;
 
   bool ok() const { return status == BoundedLeastSquaresStatus::kSolved; }
@@ -68,8 +76,12 @@ class MuscleSolver {
   const BoundedLeastSquares& solver() const { return solver_; }
 
  private:
+  // Fills result->standard_error_per_mm and result->determined.
+  void StandardErrors(std::span<const bool> marker_seen, MuscleSolve* result) const;
+
   BoundedLeastSquares anchored_solver_;  // [M; 0.01 I]: the rank-deficient frames.
   BoundedLeastSquares solver_;
+  double max_standard_error_per_mm_ = 0.5;
 };
 
 }  // namespace facecap

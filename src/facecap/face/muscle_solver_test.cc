@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
 #include <random>
 #include <vector>
 
@@ -137,6 +138,47 @@ TEST(MuscleSolver, HoldsTheMusclesNoSeenMarkerDeterminesAtTheirPreviousValues) {
   const MuscleSolve all = solver.Solve(displacements, {}, previous);
   EXPECT_FALSE(all.anchored);
   EXPECT_LT((all.contractions - truth).lpNorm<Eigen::Infinity>(), 1e-9);
+}
+
+// The standard errors are those of the least squares over the seen markers (checked against the
+// pseudo-inverse by SVD), and a muscle whose own markers are hidden, leaving only a faint trace
+// on the others, is not determined although every column still has some seen rows.
+TEST(MuscleSolver, ReportsTheStandardErrorsAndWhatTheSeenMarkersDoNotDetermine) {
+  std::mt19937 rng(9);
+  Eigen::MatrixXd basis = FaceLikeBasis(rng);
+  // Muscle 2 moves its own markers 4 mm, and every other marker 0.05 mm.
+  bool own[50];
+  for (int i = 0; i < 50; ++i) {
+    own[i] = !basis.block<3, 1>(3 * i, 2).isZero();
+    if (!own[i]) basis(3 * i, 2) = 0.05;
+  }
+  const MuscleSolver solver(basis);
+  const Eigen::VectorXd displacements = basis * Eigen::VectorXd::Constant(19, 0.3);
+
+  const MuscleSolve all = solver.Solve(displacements);
+  const Eigen::MatrixXd pseudo_inverse =
+      basis.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV)
+          .solve(Eigen::MatrixXd::Identity(basis.rows(), basis.rows()));
+  ASSERT_EQ(all.standard_error_per_mm.size(), 19u);
+  for (int j = 0; j < 19; ++j) {
+    EXPECT_NEAR(all.standard_error_per_mm[j], pseudo_inverse.row(j).norm(), 1e-6) << j;
+    EXPECT_TRUE(all.determined[j]) << j;
+  }
+
+  bool seen[50];
+  for (int i = 0; i < 50; ++i) seen[i] = !own[i];
+  const MuscleSolve some = solver.Solve(displacements, std::span<const bool>(seen, 50));
+  ASSERT_TRUE(some.ok()) << some.message;
+  // Muscles 9 and 16 reach the same markers as 2 (FaceLikeBasis' pattern repeats every 7): they
+  // move no seen marker at all.
+  EXPECT_GT(some.standard_error_per_mm[9], 50.0);
+  EXPECT_FALSE(some.determined[9]);
+  EXPECT_GT(some.standard_error_per_mm[2], 1.0);
+  EXPECT_LT(some.standard_error_per_mm[2], 50.0) << "muscle 2 still moves seen markers";
+  EXPECT_FALSE(some.determined[2]);
+  int determined = 0;
+  for (int j = 0; j < 19; ++j) determined += some.determined[j] ? 1 : 0;
+  EXPECT_GE(determined, 10) << "the muscles the seen markers do tell stay determined";
 }
 
 TEST(MuscleSolver, RejectsBadInput) {
