@@ -73,11 +73,7 @@ struct MarkerDetectorOptions {
   // Area bounds on the labelled region (edge ring plus filled interior, in pixels; the region is
   // about one pixel wider all round than the marker's disc). Background regions enclosed by
   // edges are filled only up to max_area_px, so that the face's own outline is never filled.
-  // Below 8 px a region is, on the standard take, a fragment of a marker seen 65-70 deg from face
-  // on far more often than a whole one: such regions lay 1.6 px RMS from the markers' centres
-  // (0.4 px from 8 to 11 px, 0.13 px at 40 px and more), and two views of one fragment make a
-  // 3-D point millimetres deep of its marker along their epipolar line.
-  int min_area_px = 8;
+  int min_area_px = 5;
   int max_area_px = 1500;
 
   // Sub-pixel centroid: intensity-weighted over the region grown by centroid_grow_px, after
