@@ -28,6 +28,9 @@ void PipelineOptions::Check() const {
     throw BadInput("pipeline options: window_margin_px", "must be finite and >= 0");
   }
   if (threads < 1) throw BadInput("pipeline options: threads", "must be at least 1");
+  if (min_paired_area_px < 0) {
+    throw BadInput("pipeline options: min_paired_area_px", "must be >= 0");
+  }
 }
 
 FrameSetProcessor::FrameSetProcessor(const Rig& rig, const FaceModel& model,
@@ -42,6 +45,7 @@ FrameSetProcessor::FrameSetProcessor(const Rig& rig, const FaceModel& model,
     detectors_.emplace_back(options.detector, options.calibrate_faint_weak);
   }
   pixels_.resize(rig.cameras.size());
+  weak_.resize(rig.cameras.size());
   detections_.resize(rig.cameras.size());
   windows_.resize(rig.cameras.size());
 }
@@ -78,8 +82,10 @@ void FrameSetProcessor::DetectAll(std::span<const cv::Mat> images,
       result = detectors_[c].DetectInWindows(images[c], windows_[c]);
     }
     pixels_[c].clear();
+    weak_[c].clear();
     for (const MarkerDetection& detection : result.detections) {
       pixels_[c].emplace_back(detection.x_px, detection.y_px);
+      weak_[c].push_back(detection.area_px < options_.min_paired_area_px ? 1 : 0);
     }
     if (options_.keep_details) detections_[c] = std::move(result.detections);
   });
@@ -166,9 +172,11 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
     const int markers = static_cast<int>(result.tracked.markers.size());
     std::vector<Eigen::Vector3d> displacements(markers);
     const std::unique_ptr<bool[]> seen(new bool[markers]);
+    const std::vector<char> weak_pair =
+        WeakPairMarkers(result.tracked.markers, reconstruction_, weak_);
     for (int m = 0; m < markers; ++m) {
       const TrackedMarker& marker = result.tracked.markers[m];
-      seen[m] = marker.valid();
+      seen[m] = marker.valid() && !weak_pair[m];
       displacements[m] = marker.displacement_in_face;
     }
     std::array<std::optional<double>, 2> ratios;

@@ -19,6 +19,7 @@
 #include "facecap/pipeline/expression_solver.h"
 #include "facecap/pipeline/head_pose_refinement.h"
 #include "facecap/pipeline/parallel_for.h"
+#include "facecap/pipeline/weak_pair_markers.h"
 #include "facecap/recon/reconstruction.h"
 #include "facecap/track/tracker.h"
 
@@ -47,6 +48,9 @@ struct PipelineOptions {
   // A search window holds the tracker's match sphere projected into the image plus this margin
   // (pixels): the marker's own radius in the image and the blur around it.
   double window_margin_px = 6.0;
+  // A marker measured by a 3-D point of two views one of which is a detection of fewer pixels
+  // is left out of the muscle solve (weak_pair_markers.h).
+  int min_paired_area_px = 8;
   // Examine windows around the tracker's predictions when it has them (NOTES.md 7); false:
   // the whole images every frame (the baseline of the benchmark).
   bool window_mode = true;
@@ -113,6 +117,7 @@ class FrameSetProcessor {
   StageTimes times_;
   // Per frame, reused.
   std::vector<std::vector<Eigen::Vector2d>> pixels_;
+  std::vector<std::vector<char>> weak_;  // [camera][detection]: under min_paired_area_px.
   std::vector<std::vector<MarkerDetection>> detections_;  // keep_details only.
   std::vector<std::vector<SearchWindow>> windows_;
   std::vector<std::vector<char>> used_by_points_;  // [camera][detection]: in a point's views.
