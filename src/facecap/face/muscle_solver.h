@@ -24,7 +24,7 @@ struct MuscleSolverOptions {
   // this, in contraction per millimetre of marker noise: with every marker of the default face
   // seen the largest is 0.26; a muscle whose one telling marker is hidden, and that only moves
   // the others by a fifth as much, reaches 1 and more.
-  double max_standard_error_per_mm = 0.5;
+  double max_standard_error_per_mm = 0.75;
 
   void Check() const;  // Throws facecap::Error (kBadInput) when a value is out of range.
 };

@@ -26,6 +26,12 @@ void ExpressionSolverOptions::Check() const {
   if (max_sequential_steps < 1) {
     throw BadInput(where + ": field 'max_sequential_steps'", "must be >= 1");
   }
+  if (!(outlier_residual_mm > 0.0)) {
+    throw BadInput(where + ": field 'outlier_residual_mm'", "must be > 0 (infinity: never)");
+  }
+  if (max_outlier_markers < 0) {
+    throw BadInput(where + ": field 'max_outlier_markers'", "must be >= 0");
+  }
   if (!(step_tolerance > 0.0) || !std::isfinite(step_tolerance)) {
     throw BadInput(where + ": field 'step_tolerance'", "must be a finite number > 0");
   }
@@ -108,15 +114,52 @@ ExpressionFrame ExpressionSolver::Solve(std::span<const Eigen::Vector3d> displac
   }
   ExpressionFrame frame;
   const std::span<const bool> fitted(seen.get(), markers);
-  frame.solve = solver_.Solve(g, fitted, previous);
-  frame.contractions = Eigen::VectorXd::Constant(static_cast<int>(contraction_names_.size()),
-                                                 std::numeric_limits<double>::quiet_NaN());
+  Eigen::VectorXd eyelids = Eigen::VectorXd::Constant(static_cast<int>(contraction_names_.size()),
+                                                      std::numeric_limits<double>::quiet_NaN());
   for (int eye = 0; eye < 2; ++eye) {
-    if (eye_ratios[eye]) frame.contractions[eyelid_[eye]] = EyelidClosure(eye, *eye_ratios[eye]);
+    if (eye_ratios[eye]) eyelids[eyelid_[eye]] = EyelidClosure(eye, *eye_ratios[eye]);
   }
-  if (frame.solve.ok() && options_.deformation == DeformMode::kSequential) {
-    FitSequential(g, fitted, frame.contractions, previous, &frame);
+  // A marker the fitted face misses by more than outlier_residual_mm is a measurement the model
+  // cannot explain (a mislabelled or misplaced point). The worst such is left out and the face
+  // fitted again, up to max_outlier_markers times; the markers are left out only when that ends
+  // with a fit that explains every marker still in, else the fit of them all stands (leaving
+  // out markers until the rest agree with a wrong face is worse than the wrong face).
+  Eigen::VectorXd model(3 * markers);
+  const auto fit = [&](ExpressionFrame* result) {
+    result->solve = solver_.Solve(g, fitted, previous);
+    if (!result->solve.ok()) return -1;
+    if (options_.deformation == DeformMode::kSequential) {
+      FitSequential(g, fitted, eyelids, previous, result, &model);
+    } else {
+      model = solver_.solver().design() * result->solve.contractions;
+    }
+    int worst = -1;
+    double worst_residual = options_.outlier_residual_mm;
+    for (int m = 0; m < markers; ++m) {
+      const double residual = (model.segment<3>(3 * m) - g.segment<3>(3 * m)).norm();
+      if (seen[m] && residual > worst_residual) {
+        worst = m;
+        worst_residual = residual;
+      }
+    }
+    return worst;
+  };
+  int worst = fit(&frame);
+  if (worst >= 0 && options_.max_outlier_markers > 0) {
+    const std::vector<bool> all_seen(seen.get(), seen.get() + markers);
+    ExpressionFrame reduced;
+    while (worst >= 0 && reduced.outlier_markers < options_.max_outlier_markers) {
+      seen[worst] = false;
+      ++reduced.outlier_markers;
+      worst = fit(&reduced);
+    }
+    if (worst < 0 && reduced.solve.ok()) {
+      frame = std::move(reduced);
+    } else {
+      for (int m = 0; m < markers; ++m) seen[m] = all_seen[m];
+    }
   }
+  frame.contractions = eyelids;
   if (frame.solve.ok()) {
     // A muscle the markers in view do not determine was only held at its previous value: it is
     // reported unknown (NaN), not as a measurement.
@@ -129,8 +172,8 @@ ExpressionFrame ExpressionSolver::Solve(std::span<const Eigen::Vector3d> displac
 
 void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const bool> fitted,
                                      const Eigen::VectorXd& eyelids,
-                                     std::span<const double> previous,
-                                     ExpressionFrame* frame) const {
+                                     std::span<const double> previous, ExpressionFrame* frame,
+                                     Eigen::VectorXd* model) const {
   const int markers = marker_count();
   const Eigen::MatrixXd& basis = solver_.solver().design();
   // The full contraction vector the deformer takes: the solve's, the eyelids as read (they move
@@ -155,6 +198,8 @@ void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const b
     return misfit2;
   };
   double misfit2 = evaluate(frame->solve.contractions);
+  *model = displacement;
+  frame->sequential_steps = 0;
   for (int step = 0; step < options_.max_sequential_steps; ++step) {
     const Eigen::VectorXd departure = displacement - basis * frame->solve.contractions;
     MuscleSolve next = solver_.Solve(g - departure, fitted, previous);
@@ -166,6 +211,7 @@ void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const b
     frame->solve = std::move(next);
     frame->sequential_steps = step + 1;
     misfit2 = next_misfit2;
+    *model = displacement;
     if (change <= options_.step_tolerance) break;
   }
   frame->solve.residual_rms_mm =

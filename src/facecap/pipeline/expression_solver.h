@@ -40,6 +40,10 @@ struct ExpressionSolverOptions {
   // The deformation the contractions explain the markers by: kLinear is Eq. 3's solve alone.
   DeformMode deformation = DeformMode::kSequential;
   int max_sequential_steps = 20;
+  // A marker the fitted face misses by more than this is left out, the worst first, and the
+  // face fitted again, for at most max_outlier_markers markers a frame.
+  double outlier_residual_mm = 1.5;
+  int max_outlier_markers = 3;
   double step_tolerance = 1e-4;  // Largest change of a contraction between two steps.
 
   void Check() const;  // Throws facecap::Error (kBadInput) when a value is out of range.
@@ -49,7 +53,8 @@ struct ExpressionFrame {
   // Muscles then the mouth opening (M's columns). residual_rms_mm is that of the deformation
   // fitted; kkt_residual that of the last linear solve.
   MuscleSolve solve;
-  int sequential_steps = 0;  // Linear solves after the first (kSequential).
+  int sequential_steps = 0;  // Linear solves after the first (kSequential), in the last fit.
+  int outlier_markers = 0;   // Seen markers left out by outlier_residual_mm.
   // ContractionNames order: muscles, mouth_open, eyelid_left, eyelid_right. NaN where unknown
   // (a failed solve; an eye whose lids are not both tracked).
   Eigen::VectorXd contractions;
@@ -77,10 +82,11 @@ class ExpressionSolver {
 
  private:
   // The chord iteration on the sequential model from frame->solve (the linear solve), over the
-  // `fitted` markers, with `eyelids` (ContractionNames order; NaN unknown) applied last.
+  // `fitted` markers, with `eyelids` (ContractionNames order; NaN unknown) applied last; `model`
+  // gets the fitted face's marker displacements (3 per marker).
   void FitSequential(const Eigen::VectorXd& g, std::span<const bool> fitted,
                      const Eigen::VectorXd& eyelids, std::span<const double> previous,
-                     ExpressionFrame* frame) const;
+                     ExpressionFrame* frame, Eigen::VectorXd* model) const;
 
   std::vector<std::string> contraction_names_;
   std::vector<bool> lid_marker_;

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "facecap/face/deformation.h"
+#include "facecap/face/expressions.h"
 #include "facecap/face/face_model.h"
 
 namespace facecap {
@@ -103,6 +104,41 @@ TEST_F(ExpressionSolverTest, FitsTheSequentialModelWhereTheLinearSolveMisses) {
   EXPECT_LT(sequential.solve.residual_rms_mm, 1e-3);
   EXPECT_GT(linear.solve.residual_rms_mm, 0.1) << "residual_rms_mm is of the model fitted";
   EXPECT_NEAR(sequential.contractions[EyelidLeftIndex(model_->muscles)], 0.7, 0.01);
+}
+
+// One marker 4 mm off (a misplaced point): the fit leaves it out and gives the contractions
+// back; kept in (no outlier limit), it pulls them off.
+TEST_F(ExpressionSolverTest, LeavesOutAMarkerTheFaceCannotExplain) {
+  const FaceDeformer deformer(*model_);
+  Eigen::VectorXd truth = NamedExpression(model_->muscles, "happiness");
+  truth[EyelidLeftIndex(model_->muscles)] = 0.0;
+  truth[EyelidRightIndex(model_->muscles)] = 0.0;
+  const std::vector<Eigen::Vector3d> neutral =
+      deformer.DeformMarkers(Eigen::VectorXd::Zero(truth.size()), DeformMode::kSequential);
+  const std::vector<Eigen::Vector3d> moved = deformer.DeformMarkers(truth, DeformMode::kSequential);
+  const int markers = static_cast<int>(moved.size());
+  std::vector<Eigen::Vector3d> displacements(markers);
+  for (int m = 0; m < markers; ++m) displacements[m] = moved[m] - neutral[m];
+  const int misplaced = *model_->layout.Find("nasolabial_lower_right");
+  displacements[misplaced] += Eigen::Vector3d(2.0, -3.0, 2.0);
+  std::unique_ptr<bool[]> seen(new bool[markers]);
+  for (int m = 0; m < markers; ++m) seen[m] = true;
+  const int n = MouthOpenIndex(model_->muscles) + 1;
+
+  const ExpressionFrame fit =
+      ExpressionSolver(*model_).Solve(displacements, {seen.get(), size_t(markers)}, {});
+  ASSERT_TRUE(fit.solve.ok());
+  EXPECT_EQ(fit.outlier_markers, 1);
+  EXPECT_EQ(fit.solve.markers_seen, markers - 4 - 1) << "the four lids and the misplaced marker";
+  EXPECT_LT((fit.solve.contractions - truth.head(n)).cwiseAbs().maxCoeff(), 1e-3);
+
+  ExpressionSolverOptions keep_all;
+  keep_all.max_outlier_markers = 0;
+  const ExpressionFrame pulled =
+      ExpressionSolver(*model_, keep_all).Solve(displacements, {seen.get(), size_t(markers)}, {});
+  ASSERT_TRUE(pulled.solve.ok());
+  EXPECT_EQ(pulled.outlier_markers, 0);
+  EXPECT_GT((pulled.solve.contractions - truth.head(n)).cwiseAbs().maxCoeff(), 0.05);
 }
 
 // The eyelid closure read from the lid ratio inverts the sequential deformation.

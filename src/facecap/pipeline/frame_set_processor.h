@@ -50,7 +50,7 @@ struct PipelineOptions {
   double window_margin_px = 6.0;
   // A marker measured by a 3-D point of two views one of which is a detection of fewer pixels
   // is left out of the muscle solve (weak_pair_markers.h).
-  int min_paired_area_px = 8;
+  int min_paired_area_px = 12;
   // Examine windows around the tracker's predictions when it has them (NOTES.md 7); false:
   // the whole images every frame (the baseline of the benchmark).
   bool window_mode = true;
