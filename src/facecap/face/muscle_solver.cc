@@ -1,5 +1,6 @@
 #include "facecap/face/muscle_solver.h"
 
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <vector>
 
@@ -65,37 +66,53 @@ void MuscleSolverOptions::Check() const {
 MuscleSolver::MuscleSolver(Eigen::MatrixXd displacement_basis, const MuscleSolverOptions& options)
     : anchored_solver_(MakeSolver(displacement_basis, options, /*anchored=*/true)),
       solver_(MakeSolver(std::move(displacement_basis), options, /*anchored=*/false)),
-      max_standard_error_per_mm_(options.max_standard_error_per_mm) {}
+      max_standard_error_per_mm_(options.max_standard_error_per_mm) {
+  const int n = contractions();
+  const Eigen::MatrixXd& basis = solver_.design();
+  normal_with_anchor_ = basis.transpose() * basis;
+  normal_with_anchor_.diagonal().array() += kAnchorWeightMm * kAnchorWeightMm;
+}
 
 void MuscleSolver::StandardErrors(std::span<const bool> marker_seen, MuscleSolve* result) const {
-  const Eigen::MatrixXd& basis = solver_.design();
-  const int n = contractions();
-  Eigen::MatrixXd normal = kAnchorWeightMm * kAnchorWeightMm * Eigen::MatrixXd::Identity(n, n);
-  for (int i = 0; i < markers(); ++i) {
-    if (!marker_seen.empty() && !marker_seen[i]) continue;
-    const auto rows = basis.middleRows<3>(3 * i);
-    normal.selfadjointView<Eigen::Lower>().rankUpdate(rows.transpose());
+  // The normal matrix of every marker less the unseen ones' share: most frames miss a few.
+  Eigen::MatrixXd normal = normal_with_anchor_;
+  if (!marker_seen.empty()) {
+    const Eigen::MatrixXd& basis = solver_.design();
+    for (int i = 0; i < markers(); ++i) {
+      if (marker_seen[i]) continue;
+      const auto rows = basis.middleRows<3>(3 * i);
+      normal.selfadjointView<Eigen::Lower>().rankUpdate(rows.transpose(), -1.0);
+    }
   }
-  const Eigen::MatrixXd covariance =
-      normal.selfadjointView<Eigen::Lower>().llt().solve(Eigen::MatrixXd::Identity(n, n));
+  // diag(N^-1) = squared column norms of L^-1, with N = L L^T.
+  const Eigen::LLT<Eigen::MatrixXd> factor(normal.selfadjointView<Eigen::Lower>());
+  const int n = contractions();
+  Eigen::MatrixXd inverse_factor = Eigen::MatrixXd::Identity(n, n);
+  factor.matrixL().solveInPlace(inverse_factor);
   result->standard_error_per_mm.resize(n);
   for (int j = 0; j < n; ++j) {
-    result->standard_error_per_mm[j] = std::sqrt(covariance(j, j));
+    result->standard_error_per_mm[j] = inverse_factor.col(j).norm();
     result->determined[j] = result->standard_error_per_mm[j] <= max_standard_error_per_mm_;
   }
 }
 
 MuscleSolve MuscleSolver::Solve(const Eigen::VectorXd& displacements_mm,
                                 std::span<const bool> marker_seen,
-                                std::span<const double> previous_contractions) const {
+                                std::span<const double> previous_contractions,
+                                const MuscleSolve* same_markers_as) const {
   if (!marker_seen.empty() && static_cast<int>(marker_seen.size()) != markers()) {
     throw BadInput("MuscleSolver::Solve", "marker_seen has " + std::to_string(marker_seen.size()) +
                                               " entries for " + std::to_string(markers()) +
                                               " markers");
   }
   MuscleSolve result;
-  result.determined.assign(contractions(), true);
-  StandardErrors(marker_seen, &result);
+  if (same_markers_as != nullptr) {
+    result.determined = same_markers_as->determined;
+    result.standard_error_per_mm = same_markers_as->standard_error_per_mm;
+  } else {
+    result.determined.assign(contractions(), true);
+    StandardErrors(marker_seen, &result);
+  }
   BoundedLeastSquaresSummary summary;
   if (marker_seen.empty()) {
     result.markers_seen = markers();

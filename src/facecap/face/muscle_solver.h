@@ -66,10 +66,13 @@ class MuscleSolver {
   // the active set. When the seen markers do not determine every muscle, the problem gains one
   // row per contraction, 0.01 mm x (c_j - previous c_j) (the neutral 0 without a previous
   // frame), which holds the undetermined ones and barely moves the others; the result says
-  // `anchored`. No marker seen at all gives status kRankDeficient, not an exception. Throws
-  // facecap::Error (kBadInput) on wrong sizes.
+  // `anchored`. No marker seen at all gives status kRankDeficient, not an exception.
+  // `same_markers_as` (optional): a solve over the same `marker_seen`, whose standard errors
+  // and `determined` are then copied instead of computed again (a refit with a new target).
+  // Throws facecap::Error (kBadInput) on wrong sizes.
   MuscleSolve Solve(const Eigen::VectorXd& displacements_mm, std::span<const bool> marker_seen = {},
-                    std::span<const double> previous_contractions = {}) const;
+                    std::span<const double> previous_contractions = {},
+                    const MuscleSolve* same_markers_as = nullptr) const;
 
   int markers() const { return static_cast<int>(solver_.rows()) / 3; }
   int contractions() const { return solver_.cols(); }
@@ -81,7 +84,8 @@ class MuscleSolver {
 
   BoundedLeastSquares anchored_solver_;  // [M; 0.01 I]: the rank-deficient frames.
   BoundedLeastSquares solver_;
-  double max_standard_error_per_mm_ = 0.5;
+  double max_standard_error_per_mm_ = 0.75;
+  Eigen::MatrixXd normal_with_anchor_;  // M^T M + 0.01^2 I.
 };
 
 }  // namespace facecap

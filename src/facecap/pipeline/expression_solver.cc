@@ -202,7 +202,7 @@ void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const b
   frame->sequential_steps = 0;
   for (int step = 0; step < options_.max_sequential_steps; ++step) {
     const Eigen::VectorXd departure = displacement - basis * frame->solve.contractions;
-    MuscleSolve next = solver_.Solve(g - departure, fitted, previous);
+    MuscleSolve next = solver_.Solve(g - departure, fitted, previous, &frame->solve);
     if (!next.ok()) break;
     const double change = (next.contractions - frame->solve.contractions).cwiseAbs().maxCoeff();
     const double next_misfit2 = evaluate(next.contractions);

@@ -44,7 +44,7 @@ struct ExpressionSolverOptions {
   // face fitted again, for at most max_outlier_markers markers a frame.
   double outlier_residual_mm = 1.5;
   int max_outlier_markers = 3;
-  double step_tolerance = 1e-4;  // Largest change of a contraction between two steps.
+  double step_tolerance = 1e-3;  // Largest change of a contraction between two steps.
 
   void Check() const;  // Throws facecap::Error (kBadInput) when a value is out of range.
 };

@@ -99,7 +99,7 @@ TEST_F(ExpressionSolverTest, FitsTheSequentialModelWhereTheLinearSolveMisses) {
       ExpressionSolver(*model_).Solve(displacements, {seen.get(), size_t(markers)}, ratios);
   ASSERT_TRUE(sequential.solve.ok());
   EXPECT_GT(sequential.sequential_steps, 1);
-  // To the step tolerance (1e-4), far below what marker noise makes of a contraction.
+  // To about the step tolerance (1e-3), far below what marker noise makes of a contraction.
   EXPECT_LT((sequential.solve.contractions - truth.head(n)).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_LT(sequential.solve.residual_rms_mm, 1e-3);
   EXPECT_GT(linear.solve.residual_rms_mm, 0.1) << "residual_rms_mm is of the model fitted";
