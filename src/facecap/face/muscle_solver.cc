@@ -90,6 +90,7 @@ void MuscleSolver::StandardErrors(std::span<const bool> marker_seen, MuscleSolve
   Eigen::MatrixXd inverse_factor = Eigen::MatrixXd::Identity(n, n);
   factor.matrixL().solveInPlace(inverse_factor);
   result->standard_error_per_mm.resize(n);
+  result->determined.resize(n);
   for (int j = 0; j < n; ++j) {
     result->standard_error_per_mm[j] = inverse_factor.col(j).norm();
     result->determined[j] = result->standard_error_per_mm[j] <= max_standard_error_per_mm_;
@@ -110,7 +111,6 @@ MuscleSolve MuscleSolver::Solve(const Eigen::VectorXd& displacements_mm,
     result.determined = same_markers_as->determined;
     result.standard_error_per_mm = same_markers_as->standard_error_per_mm;
   } else {
-    result.determined.assign(contractions(), true);
     StandardErrors(marker_seen, &result);
   }
   BoundedLeastSquaresSummary summary;

@@ -84,7 +84,7 @@ class MuscleSolver {
 
   BoundedLeastSquares anchored_solver_;  // [M; 0.01 I]: the rank-deficient frames.
   BoundedLeastSquares solver_;
-  double max_standard_error_per_mm_ = 0.75;
+  double max_standard_error_per_mm_;    // MuscleSolverOptions::max_standard_error_per_mm.
   Eigen::MatrixXd normal_with_anchor_;  // M^T M + 0.01^2 I.
 };
 

@@ -15,6 +15,22 @@ class ExpressionSolverTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { model_ = new FaceModel(DefaultFaceModel()); }
   static void TearDownTestSuite() { delete model_; }
+  // The markers' displacements from neutral under `contractions`, deformed sequentially (as
+  // the simulator does); `moved` (optional) gets their positions, `neutral` the neutral ones.
+  static std::vector<Eigen::Vector3d> SequentialDisplacements(
+      const Eigen::VectorXd& contractions, std::vector<Eigen::Vector3d>* moved = nullptr,
+      std::vector<Eigen::Vector3d>* neutral = nullptr) {
+    const FaceDeformer deformer(*model_);
+    const std::vector<Eigen::Vector3d> at_rest =
+        deformer.DeformMarkers(Eigen::VectorXd::Zero(contractions.size()), DeformMode::kSequential);
+    const std::vector<Eigen::Vector3d> at =
+        deformer.DeformMarkers(contractions, DeformMode::kSequential);
+    std::vector<Eigen::Vector3d> displacements(at.size());
+    for (size_t m = 0; m < at.size(); ++m) displacements[m] = at[m] - at_rest[m];
+    if (moved != nullptr) *moved = at;
+    if (neutral != nullptr) *neutral = at_rest;
+    return displacements;
+  }
   static FaceModel* model_;
 };
 
@@ -61,7 +77,6 @@ TEST_F(ExpressionSolverTest, RecoversContractionsOfTheLinearModel) {
 // the muscles acting together; the sequential fit gives them back, with the markers the lids
 // move (the eyelids act last) and some markers unseen.
 TEST_F(ExpressionSolverTest, FitsTheSequentialModelWhereTheLinearSolveMisses) {
-  const FaceDeformer deformer(*model_);
   Eigen::VectorXd truth = Eigen::VectorXd::Zero(ContractionCount(model_->muscles));
   const std::vector<std::string> names = ContractionNames(model_->muscles);
   for (size_t j = 0; j < names.size(); ++j) {
@@ -72,12 +87,10 @@ TEST_F(ExpressionSolverTest, FitsTheSequentialModelWhereTheLinearSolveMisses) {
   }
   truth[MouthOpenIndex(model_->muscles)] = 0.5;
   truth[EyelidLeftIndex(model_->muscles)] = 0.7;
-  const std::vector<Eigen::Vector3d> neutral =
-      deformer.DeformMarkers(Eigen::VectorXd::Zero(truth.size()), DeformMode::kSequential);
-  const std::vector<Eigen::Vector3d> moved = deformer.DeformMarkers(truth, DeformMode::kSequential);
+  std::vector<Eigen::Vector3d> moved, neutral;
+  const std::vector<Eigen::Vector3d> displacements =
+      SequentialDisplacements(truth, &moved, &neutral);
   const int markers = static_cast<int>(moved.size());
-  std::vector<Eigen::Vector3d> displacements(markers);
-  for (int m = 0; m < markers; ++m) displacements[m] = moved[m] - neutral[m];
   std::unique_ptr<bool[]> seen(new bool[markers]);
   for (int m = 0; m < markers; ++m) seen[m] = m != 3 && m != 30;
   const int upper = *model_->layout.Find("eye_left_upper_lid");
@@ -109,16 +122,11 @@ TEST_F(ExpressionSolverTest, FitsTheSequentialModelWhereTheLinearSolveMisses) {
 // One marker 4 mm off (a misplaced point): the fit leaves it out and gives the contractions
 // back; kept in (no outlier limit), it pulls them off.
 TEST_F(ExpressionSolverTest, LeavesOutAMarkerTheFaceCannotExplain) {
-  const FaceDeformer deformer(*model_);
   Eigen::VectorXd truth = NamedExpression(model_->muscles, "happiness");
   truth[EyelidLeftIndex(model_->muscles)] = 0.0;
   truth[EyelidRightIndex(model_->muscles)] = 0.0;
-  const std::vector<Eigen::Vector3d> neutral =
-      deformer.DeformMarkers(Eigen::VectorXd::Zero(truth.size()), DeformMode::kSequential);
-  const std::vector<Eigen::Vector3d> moved = deformer.DeformMarkers(truth, DeformMode::kSequential);
-  const int markers = static_cast<int>(moved.size());
-  std::vector<Eigen::Vector3d> displacements(markers);
-  for (int m = 0; m < markers; ++m) displacements[m] = moved[m] - neutral[m];
+  std::vector<Eigen::Vector3d> displacements = SequentialDisplacements(truth);
+  const int markers = static_cast<int>(displacements.size());
   const int misplaced = *model_->layout.Find("nasolabial_lower_right");
   displacements[misplaced] += Eigen::Vector3d(2.0, -3.0, 2.0);
   std::unique_ptr<bool[]> seen(new bool[markers]);
