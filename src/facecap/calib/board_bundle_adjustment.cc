@@ -76,7 +76,8 @@ struct CameraBlocks {
 // One least-squares pass over the corners marked in `use`.
 ceres::Solver::Summary Solve(const std::vector<Eigen::Vector3d>& corners_in_board,
                              const std::vector<BoardView>& views,
-                             const std::vector<std::vector<bool>>& use, double robust_loss_px,
+                             const std::vector<std::vector<bool>>& use,
+                             const std::vector<bool>& estimate_k3, double robust_loss_px,
                              int max_iterations, std::vector<CameraBlocks>* cameras,
                              std::vector<Pose6>* boards) {
   ceres::Problem problem;
@@ -92,6 +93,12 @@ ceres::Solver::Summary Solve(const std::vector<Eigen::Vector3d>& corners_in_boar
           robust_loss_px > 0 ? new ceres::HuberLoss(robust_loss_px) : nullptr;
       problem.AddResidualBlock(cost, loss, camera.intrinsics.data(), camera.distortion.data(),
                                camera.cam_from_rig.data(), (*boards)[view.view].data());
+    }
+  }
+  for (size_t c = 0; c < cameras->size(); ++c) {
+    double* distortion = (*cameras)[c].distortion.data();
+    if (!estimate_k3[c] && problem.HasParameterBlock(distortion)) {
+      problem.SetManifold(distortion, new ceres::SubsetManifold(5, {4}));
     }
   }
   // Camera 0's frame is the rig frame.
@@ -140,9 +147,13 @@ Eigen::Vector2d ProjectBoardCorner(const Camera& camera, const Rigid3& rig_from_
 
 BoardBundleAdjustmentSummary AdjustBoardBundle(const std::vector<Eigen::Vector3d>& corners_in_board,
                                                const std::vector<BoardView>& views,
+                                               const std::vector<bool>& estimate_k3,
                                                const BoardBundleAdjustmentOptions& options,
                                                Rig* rig, std::vector<Rigid3>* rig_from_board) {
   options.Check();
+  if (estimate_k3.size() != rig->cameras.size()) {
+    throw Failure("board bundle adjustment", "needs one k3 flag per camera");
+  }
   const Stopwatch stopwatch;
   std::vector<CameraBlocks> cameras;
   for (const Camera& camera : rig->cameras) {
@@ -156,7 +167,7 @@ BoardBundleAdjustmentSummary AdjustBoardBundle(const std::vector<Eigen::Vector3d
   BoardBundleAdjustmentSummary summary;
   for (const BoardView& view : views) summary.inliers.emplace_back(view.observation->size(), true);
   const ceres::Solver::Summary robust =
-      Solve(corners_in_board, views, summary.inliers, options.robust_loss_px,
+      Solve(corners_in_board, views, summary.inliers, estimate_k3, options.robust_loss_px,
             options.max_iterations, &cameras, &boards);
 
   auto write_back = [&] {
@@ -185,8 +196,9 @@ BoardBundleAdjustmentSummary AdjustBoardBundle(const std::vector<Eigen::Vector3d
       }
     }
   }
-  const ceres::Solver::Summary final_pass = Solve(corners_in_board, views, summary.inliers, 0.0,
-                                                  options.max_iterations, &cameras, &boards);
+  const ceres::Solver::Summary final_pass =
+      Solve(corners_in_board, views, summary.inliers, estimate_k3, 0.0, options.max_iterations,
+            &cameras, &boards);
   write_back();
 
   summary.iterations = static_cast<int>(robust.iterations.size() + final_pass.iterations.size());

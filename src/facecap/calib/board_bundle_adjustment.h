@@ -47,8 +47,10 @@ struct BoardBundleAdjustmentSummary {
 
 // Refines `rig` and `rig_from_board` in place from `views`. Every camera and every
 // rig_from_board entry that `views` refers to must start near the solution (Zhang + PnP).
+// `estimate_k3` holds one flag per camera of `rig`: false keeps its k3 as it is.
 BoardBundleAdjustmentSummary AdjustBoardBundle(const std::vector<Eigen::Vector3d>& corners_in_board,
                                                const std::vector<BoardView>& views,
+                                               const std::vector<bool>& estimate_k3,
                                                const BoardBundleAdjustmentOptions& options,
                                                Rig* rig, std::vector<Rigid3>* rig_from_board);
 

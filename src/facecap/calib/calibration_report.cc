@@ -41,6 +41,8 @@ nlohmann::json CalibrationReportJson(const RigCalibration& calibration, const Bo
                                  {"corners_used", result.corners_used},
                                  {"outlier_corners", result.outlier_corners},
                                  {"single_camera_rms_px", result.single_camera_rms_px},
+                                 {"k3_estimated", result.k3_estimated},
+                                 {"k3_evidence", result.k3_evidence},
                                  {"image_width", camera.image_width},
                                  {"image_height", camera.image_height},
                                  {"fx", camera.fx},
@@ -71,16 +73,17 @@ void WriteCalibrationReport(const RigCalibration& calibration, const BoardSpec& 
 
 void PrintCalibrationReport(const RigCalibration& calibration, std::ostream& out) {
   out << "camera      rms px  views  rejected  fx        fy        cx       cy       k1       "
-         "k2\n";
+         "k2       k3\n";
   for (size_t c = 0; c < calibration.cameras.size(); ++c) {
     const CameraCalibrationResult& result = calibration.cameras[c];
     const Camera& camera = calibration.rig.cameras[c];
     char line[256];
-    std::snprintf(line, sizeof(line),
-                  "%-10s  %6.3f  %5d  %8zu  %-8.2f  %-8.2f  %-7.2f  %-7.2f  %-+7.4f  %-+7.4f\n",
-                  result.name.c_str(), result.rms_px, result.views_used,
-                  result.views_rejected.size(), camera.fx, camera.fy, camera.cx, camera.cy,
-                  camera.distortion.k1, camera.distortion.k2);
+    std::snprintf(
+        line, sizeof(line),
+        "%-10s  %6.3f  %5d  %8zu  %-8.2f  %-8.2f  %-7.2f  %-7.2f  %-+7.4f  %-+7.4f  %s\n",
+        result.name.c_str(), result.rms_px, result.views_used, result.views_rejected.size(),
+        camera.fx, camera.fy, camera.cx, camera.cy, camera.distortion.k1, camera.distortion.k2,
+        result.k3_estimated ? Format("%+.4f", camera.distortion.k3).c_str() : "held at 0");
     out << line;
   }
   out << "overall rms " << Format("%.3f", calibration.rms_px) << " px, "

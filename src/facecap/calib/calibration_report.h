@@ -17,8 +17,9 @@ namespace facecap {
 
 // {"board", "rms_px", "outlier_corners", "bundle_adjustment": {...},
 //  "cameras": [{"name", "rms_px", "views_used", "views_rejected": [{"image", "reason"}],
-//               "corners_used", "outlier_corners", "single_camera_rms_px", "image_width",
-//               "image_height", "fx", "fy", "cx", "cy", "dist": [k1, k2, p1, p2, k3]}],
+//               "corners_used", "outlier_corners", "single_camera_rms_px", "k3_estimated",
+//               "k3_evidence", "image_width", "image_height", "fx", "fy", "cx", "cy",
+//               "dist": [k1, k2, p1, p2, k3]}],
 //  "pairs": [{"cameras": [a, b], "baseline_mm", "axis_angle_deg"}],
 //  "truth": RigAccuracyJson, when `accuracy_against_truth` is given}
 nlohmann::json CalibrationReportJson(const RigCalibration& calibration, const BoardSpec& board,

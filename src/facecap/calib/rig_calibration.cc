@@ -58,8 +58,74 @@ struct CameraState {
   CameraCalibrationResult result;
 };
 
-// Zhang's method through cv::calibrateCamera over `state->used_views`; rejects the worst view
-// while its median error exceeds the limit. Fills camera's intrinsics and distortion.
+// One run of Zhang's method (cv::calibrateCamera) over `used_views`: the camera's intrinsics and
+// distortion, each view's cam_from_board (in the order of `used_views`) and the sum of squared
+// corner errors.
+struct ZhangFit {
+  Camera camera;
+  std::vector<Rigid3> cam_from_board;
+  double squared_error_sum_px2 = 0;
+  int corners = 0;
+};
+
+ZhangFit FitZhang(const std::vector<Eigen::Vector3d>& corners_in_board,
+                  const CameraBoardViews& views, const std::vector<int>& used_views, int flags) {
+  std::vector<std::vector<cv::Point3f>> object_points;
+  std::vector<std::vector<cv::Point2f>> image_points;
+  ZhangFit fit;
+  for (int t : used_views) {
+    const BoardObservation& seen = *views.observations[t];
+    object_points.emplace_back();
+    image_points.emplace_back();
+    for (int i = 0; i < seen.size(); ++i) {
+      const Eigen::Vector3d& corner = corners_in_board[seen.corner_ids[i]];
+      object_points.back().emplace_back(corner.x(), corner.y(), corner.z());
+      image_points.back().emplace_back(seen.corners_px[i].x(), seen.corners_px[i].y());
+    }
+    fit.corners += seen.size();
+  }
+  cv::Mat camera_matrix, distortion;
+  std::vector<cv::Mat> rotation_vectors, translation_vectors;
+  // calibrateCamera returns the RMS over corners of the 2-D error's length.
+  const double rms_px = cv::calibrateCamera(
+      object_points, image_points, cv::Size(views.image_width, views.image_height), camera_matrix,
+      distortion, rotation_vectors, translation_vectors, flags,
+      cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12));
+  fit.squared_error_sum_px2 = rms_px * rms_px * fit.corners;
+  fit.camera.name = views.name;
+  fit.camera.image_width = views.image_width;
+  fit.camera.image_height = views.image_height;
+  fit.camera.fx = camera_matrix.at<double>(0, 0);
+  fit.camera.fy = camera_matrix.at<double>(1, 1);
+  fit.camera.cx = camera_matrix.at<double>(0, 2);
+  fit.camera.cy = camera_matrix.at<double>(1, 2);
+  fit.camera.distortion = {distortion.at<double>(0), distortion.at<double>(1),
+                           distortion.at<double>(2), distortion.at<double>(3),
+                           distortion.at<double>(4)};
+  for (size_t k = 0; k < used_views.size(); ++k) {
+    Eigen::Vector3d rotation_vector, translation;
+    cv::cv2eigen(rotation_vectors[k], rotation_vector);
+    cv::cv2eigen(translation_vectors[k], translation);
+    fit.cam_from_board.push_back(Rigid3::FromRotationVector(rotation_vector, translation));
+  }
+  return fit;
+}
+
+// The evidence for k3 (nested models): the drop in the sum of squared corner errors that freeing
+// k3 buys, in units of the free fit's per-coordinate noise variance. Where the lens has no r^6
+// term it follows a chi-square law with one degree of freedom; with a narrow lens (r <= 0.33 at
+// f = 1200 px over 640x480) an unneeded k3 trades off against k2 and bends the model where no
+// corner was seen (seen: 0.32 px at the image corners against 0.12 px with k3 held at 0).
+double K3Evidence(const ZhangFit& free_k3, const ZhangFit& without_k3, int views) {
+  const int degrees_of_freedom = 2 * free_k3.corners - (9 + 6 * views);
+  if (degrees_of_freedom <= 0 || free_k3.squared_error_sum_px2 <= 0) return 0;
+  const double noise_variance_px2 = free_k3.squared_error_sum_px2 / degrees_of_freedom;
+  return (without_k3.squared_error_sum_px2 - free_k3.squared_error_sum_px2) / noise_variance_px2;
+}
+
+// Zhang's method over `state->used_views`; rejects the worst view while its median error exceeds
+// the limit, then keeps k3 only with the evidence the options ask for. Fills camera's intrinsics
+// and distortion.
 void CalibrateSingleCamera(const std::vector<Eigen::Vector3d>& corners_in_board,
                            const CameraBoardViews& views, const RigCalibrationOptions& options,
                            Camera* camera, CameraState* state) {
@@ -80,45 +146,15 @@ void CalibrateSingleCamera(const std::vector<Eigen::Vector3d>& corners_in_board,
                          " images (at least 3 are needed); rejected: " + ListNames(rejected),
                      "capture more views of the board, tilted in different directions");
     }
-    std::vector<std::vector<cv::Point3f>> object_points;
-    std::vector<std::vector<cv::Point2f>> image_points;
-    for (int t : state->used_views) {
-      const BoardObservation& seen = *views.observations[t];
-      object_points.emplace_back();
-      image_points.emplace_back();
-      for (int i = 0; i < seen.size(); ++i) {
-        const Eigen::Vector3d& corner = corners_in_board[seen.corner_ids[i]];
-        object_points.back().emplace_back(corner.x(), corner.y(), corner.z());
-        image_points.back().emplace_back(seen.corners_px[i].x(), seen.corners_px[i].y());
-      }
-    }
-    cv::Mat camera_matrix, distortion;
-    std::vector<cv::Mat> rotation_vectors, translation_vectors;
-    state->result.single_camera_rms_px = cv::calibrateCamera(
-        object_points, image_points, cv::Size(views.image_width, views.image_height), camera_matrix,
-        distortion, rotation_vectors, translation_vectors, 0,
-        cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12));
-    camera->fx = camera_matrix.at<double>(0, 0);
-    camera->fy = camera_matrix.at<double>(1, 1);
-    camera->cx = camera_matrix.at<double>(0, 2);
-    camera->cy = camera_matrix.at<double>(1, 2);
-    camera->distortion = {distortion.at<double>(0), distortion.at<double>(1),
-                          distortion.at<double>(2), distortion.at<double>(3),
-                          distortion.at<double>(4)};
-    camera->cam_from_rig = Rigid3();
+    const ZhangFit free_k3 = FitZhang(corners_in_board, views, state->used_views, 0);
 
     double worst_error = -1;
     size_t worst = 0;
     for (size_t k = 0; k < state->used_views.size(); ++k) {
-      const int t = state->used_views[k];
-      Eigen::Vector3d rotation_vector, translation;
-      cv::cv2eigen(rotation_vectors[k], rotation_vector);
-      cv::cv2eigen(translation_vectors[k], translation);
-      state->cam_from_board[t] = Rigid3::FromRotationVector(rotation_vector, translation);
-      const BoardObservation& seen = *views.observations[t];
+      const BoardObservation& seen = *views.observations[state->used_views[k]];
       std::vector<double> errors;
       for (int i = 0; i < seen.size(); ++i) {
-        errors.push_back((ProjectBoardCorner(*camera, *state->cam_from_board[t],
+        errors.push_back((ProjectBoardCorner(free_k3.camera, free_k3.cam_from_board[k],
                                              corners_in_board[seen.corner_ids[i]]) -
                           seen.corners_px[i])
                              .norm());
@@ -129,14 +165,26 @@ void CalibrateSingleCamera(const std::vector<Eigen::Vector3d>& corners_in_board,
         worst = k;
       }
     }
-    if (worst_error <= options.max_view_error_px) return;
+    if (worst_error <= options.max_view_error_px) {
+      const ZhangFit without_k3 =
+          FitZhang(corners_in_board, views, state->used_views, cv::CALIB_FIX_K3);
+      state->result.k3_evidence =
+          K3Evidence(free_k3, without_k3, static_cast<int>(state->used_views.size()));
+      state->result.k3_estimated = state->result.k3_evidence >= options.min_k3_evidence;
+      const ZhangFit& chosen = state->result.k3_estimated ? free_k3 : without_k3;
+      state->result.single_camera_rms_px = std::sqrt(chosen.squared_error_sum_px2 / chosen.corners);
+      *camera = chosen.camera;
+      for (size_t k = 0; k < state->used_views.size(); ++k) {
+        state->cam_from_board[state->used_views[k]] = chosen.cam_from_board[k];
+      }
+      return;
+    }
     const int t = state->used_views[worst];
     state->result.views_rejected.push_back({t, views.view_names[t],
                                             "outlier: median reprojection error " +
                                                 Number(worst_error) +
                                                 " px after the single-camera calibration (limit " +
                                                 Number(options.max_view_error_px) + " px)"});
-    state->cam_from_board[t].reset();
     state->used_views.erase(state->used_views.begin() + static_cast<long>(worst));
   }
 }
@@ -227,6 +275,7 @@ void RigCalibrationOptions::Check() const {
   if (!(max_view_error_px > 0)) throw BadInput("max view error", "must be > 0 px");
   if (!(max_rig_error_px > 0)) throw BadInput("max rig error", "must be > 0 px");
   if (min_shared_views < 1) throw BadInput("min shared views", "must be >= 1");
+  if (!(min_k3_evidence >= 0)) throw BadInput("min k3 evidence", "must be >= 0");
   bundle_adjustment.Check();
 }
 
@@ -273,9 +322,6 @@ RigCalibration CalibrateRig(const BoardSpec& board, const std::vector<CameraBoar
       }
     }
     Camera camera;
-    camera.name = views.name;
-    camera.image_width = views.image_width;
-    camera.image_height = views.image_height;
     CalibrateSingleCamera(corners_in_board, views, options, &camera, &state);
     calibration.rig.cameras.push_back(camera);
   }
@@ -343,8 +389,11 @@ RigCalibration CalibrateRig(const BoardSpec& board, const std::vector<CameraBoar
       board_views.push_back({static_cast<int>(c), t, &*cameras[c].observations[t]});
     }
   }
-  calibration.bundle_adjustment = AdjustBoardBundle(
-      corners_in_board, board_views, options.bundle_adjustment, &calibration.rig, &rig_from_board);
+  std::vector<bool> estimate_k3;
+  for (const CameraState& state : states) estimate_k3.push_back(state.result.k3_estimated);
+  calibration.bundle_adjustment =
+      AdjustBoardBundle(corners_in_board, board_views, estimate_k3, options.bundle_adjustment,
+                        &calibration.rig, &rig_from_board);
 
   // Reprojection errors after the adjustment, over the corners it kept.
   std::vector<double> squared_sums(cameras.size(), 0.0);

@@ -1,7 +1,8 @@
 #pragma once
 
 // Multi-camera calibration from board corners (paper section 2.2, issue 6): per camera, Zhang's
-// method (cv::calibrateCamera) for intrinsics and distortion k1 k2 p1 p2 k3; every camera's pose
+// method (cv::calibrateCamera) for intrinsics and distortion k1 k2 p1 p2 (and k3 where the
+// corners give evidence for it); every camera's pose
 // relative to camera 0 from the views they share, chained along a spanning tree of the
 // view-sharing graph where a pair shares none; then one joint bundle adjustment
 // (board_bundle_adjustment.h). Views that cannot help are rejected with a reason.
@@ -38,6 +39,10 @@ struct RigCalibrationOptions {
   double max_rig_error_px = 15.0;
   // Cameras linked in the spanning tree must share at least this many views.
   int min_shared_views = 5;
+  // k3 is estimated only where freeing it lowers the corners' squared error by this many noise
+  // variances (a chi-square test with one degree of freedom: 10.83 is p = 0.001); elsewhere it
+  // is held at 0, as OpenCV's CALIB_FIX_K3 does, because a narrow lens cannot tell it from k2.
+  double min_k3_evidence = 10.83;
   BoardBundleAdjustmentOptions bundle_adjustment;
 
   void Check() const;  // Throws facecap::Error (kBadInput) naming the bad option.
@@ -53,6 +58,8 @@ struct CameraCalibrationResult {
   std::string name;
   double rms_px = 0;                // After the joint adjustment, over its inlier corners.
   double single_camera_rms_px = 0;  // cv::calibrateCamera on this camera's views alone.
+  double k3_evidence = 0;           // See RigCalibrationOptions::min_k3_evidence.
+  bool k3_estimated = false;        // False: k3 held at 0.
   int views_used = 0;
   int corners_used = 0;
   int outlier_corners = 0;

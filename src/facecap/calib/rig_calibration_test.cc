@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <numbers>
 #include <tuple>
 
@@ -91,6 +92,34 @@ TEST(RigCalibrationTest, ChainsThroughACameraWhenAPairSharesNoView) {
   EXPECT_EQ(calibration.cameras[2].views_used, 20);
   ASSERT_EQ(calibration.cameras[2].views_rejected.size(), 20u);
   EXPECT_EQ(calibration.cameras[2].views_rejected[0].reason, "board not found");
+}
+
+TEST(RigCalibrationTest, EstimatesK3WhereTheCornersShowIt) {
+  // The paper rig's lenses have k3 = 0, except camera 1's here: k3 = 6 moves a pixel at the image
+  // corner (r = 0.33) by 3 px, more than k2 alone can take up.
+  Rig truth = MakePaperRig();
+  truth.cameras[1].distortion.k3 = 6.0;
+  const BoardSpec board = LargeCharuco();
+  const testing::SyntheticBoardViews views = testing::MakeSyntheticBoardViews(
+      truth, board, StandardRigTargetInRig(truth), 24, kNoisePx, kLargeCharucoMinCorners, 4);
+  const RigCalibration calibration = CalibrateRig(board, views.cameras);
+  for (int c = 0; c < truth.size(); ++c) {
+    const CameraCalibrationResult& camera = calibration.cameras[c];
+    std::cout << camera.name << ": k3 evidence " << camera.k3_evidence << ", k3 "
+              << calibration.rig.cameras[c].distortion.k3 << "\n";
+    EXPECT_EQ(camera.k3_estimated, c == 1) << camera.name;
+    if (c != 1) EXPECT_EQ(calibration.rig.cameras[c].distortion.k3, 0.0) << camera.name;
+  }
+  EXPECT_NEAR(calibration.rig.cameras[1].distortion.k3, 6.0, 2.0);
+  const double model_px = PrintAccuracy(truth, calibration, "k3 where shown").MaxModelPx();
+  EXPECT_LT(model_px, 0.3);
+
+  // Held at 0 on every camera, camera 1's model misses by far more.
+  RigCalibrationOptions held_k3;
+  held_k3.min_k3_evidence = std::numeric_limits<double>::infinity();
+  const RigCalibration held = CalibrateRig(board, views.cameras, held_k3);
+  EXPECT_FALSE(held.cameras[1].k3_estimated);
+  EXPECT_GT(PrintAccuracy(truth, held, "k3 held at 0").MaxModelPx(), 2 * model_px);
 }
 
 TEST(RigCalibrationTest, CountsPartlySeenCharucoBoards) {

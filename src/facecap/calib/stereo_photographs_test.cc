@@ -86,6 +86,10 @@ TEST(StereoPhotographsTest, MatchesOpenCvStereoCalibrationOnTheSameCorners) {
             << calibration.rms_px << " px (" << calibration.cameras[0].rms_px << " / "
             << calibration.cameras[1].rms_px << "), baseline " << calibration.rig.BaselineMm(0, 1)
             << " mm\n";
+  for (const CameraCalibrationResult& camera : calibration.cameras) {
+    std::cout << camera.name << ": k3 " << (camera.k3_estimated ? "estimated" : "held at 0")
+              << ", evidence " << camera.k3_evidence << "\n";
+  }
 
   ASSERT_GE(views_in_both, 10);
   for (const CameraCalibrationResult& camera : calibration.cameras) {
