@@ -1,6 +1,7 @@
 #include "facecap/track/initial_labelling.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -37,6 +38,7 @@ std::vector<Rigid3> SignAlternatives(std::span<const Eigen::Vector3d> positions_
 
 void InitialLabellingOptions::Check() const {
   statistic.Check();
+  triangle.Check();
   icp.Check();
   const std::string where = "initial labelling options";
   if (!(min_labelled_fraction > 0 && min_labelled_fraction <= 1)) {
@@ -62,18 +64,28 @@ InitialLabelling LabelInitialFrame(const MarkerTemplate& layout,
     return result;
   }
   const std::vector<Eigen::Vector3d> neutral = layout.NeutralPositions();
+  std::vector<Rigid3> starts;
+  std::vector<std::string> failures;
   const StatisticAlignment statistic = AlignStatistic(neutral, points_in_rig, options.statistic);
-  if (!statistic.ok()) {
-    result.status = LabellingStatus::kNoRegistration;
-    result.message = "statistic method: " + statistic.message;
-    return result;
+  if (statistic.ok()) {
+    starts = SignAlternatives(neutral, statistic.q_from_p);
+  } else {
+    failures.push_back("statistic method: " + statistic.message);
+  }
+  CongruentTriangleOptions triangle_options = options.triangle;
+  triangle_options.min_support = std::max(3, needed / 2);
+  const CongruentTriangleMatch triangle =
+      FindLargestCongruentTriangle(neutral, points_in_rig, triangle_options);
+  if (triangle.found()) {
+    starts.push_back(triangle.current_from_reference);
+  } else {
+    failures.push_back("congruent triangle: " + triangle.message);
   }
   AssignmentIcpResult best;
-  std::string last_failure;
-  for (const Rigid3& start : SignAlternatives(neutral, statistic.q_from_p)) {
+  for (const Rigid3& start : starts) {
     AssignmentIcpResult icp = RegisterByAssignment(neutral, points_in_rig, start, options.icp);
     if (!icp.ok) {
-      last_failure = icp.message;
+      failures.push_back("ICP: " + icp.message);
       continue;
     }
     if (!best.ok || icp.assigned > best.assigned ||
@@ -83,7 +95,8 @@ InitialLabelling LabelInitialFrame(const MarkerTemplate& layout,
   }
   if (!best.ok) {
     result.status = LabellingStatus::kNoRegistration;
-    result.message = "ICP failed from every sign choice of the statistic method: " + last_failure;
+    result.message = "no registration of the template: ";
+    for (size_t i = 0; i < failures.size(); ++i) result.message += (i ? "; " : "") + failures[i];
     return result;
   }
   result.point_of_marker = best.point_of_marker;

@@ -5,14 +5,18 @@
 // is registered to the points without known correspondences: the statistic method (NOTES.md
 // 4.2) gives a first pose, then ICP with a one-to-one gated assignment (point_registration.h)
 // settles pose and labels together. The statistic method's sign choice can go wrong on a face
-// whose principal moments lie close, so ICP is run from each of the four proper sign choices and
-// the registration that labels the most markers (then the smallest residual) is kept.
+// whose principal moments lie close, so ICP is run from each of the four proper sign choices.
+// The moments also move with missing markers and spurious points (hair, teeth, highlights), so
+// ICP is run once more from the largest congruent triangle between the template and the points
+// (NOTES.md 4.2, as in Case 2), which a few wrong points do not move. Of these registrations the
+// one that labels the most markers (then the smallest residual) is kept.
 
 #include <Eigen/Core>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "facecap/geometry/congruent_triangles.h"
 #include "facecap/geometry/rigid3.h"
 #include "facecap/geometry/statistic_alignment.h"
 #include "facecap/track/marker_template.h"
@@ -22,6 +26,10 @@ namespace facecap {
 
 struct InitialLabellingOptions {
   StatisticAlignmentOptions statistic;
+  // The congruent-triangle start searches all of the template's markers; its min_support is
+  // replaced by half the markers a labelled frame needs (min_labelled_fraction), so a chance
+  // congruence among spurious points cannot serve.
+  CongruentTriangleOptions triangle = {.max_reference_points = 100, .max_current_points = 160};
   AssignmentIcpOptions icp;
   // A frame is labelled when at least this share of the template's markers get a point...
   double min_labelled_fraction = 0.9;
@@ -37,7 +45,7 @@ struct InitialLabellingOptions {
 enum class LabellingStatus {
   kLabelled,
   kTooFewPoints,      // Fewer points than markers needed.
-  kNoRegistration,    // The statistic method or ICP failed on every sign choice.
+  kNoRegistration,    // No start (statistic method, congruent triangle) led ICP to a pose.
   kTooFewLabelled,    // Too few markers (or rigid markers) found a point.
   kResidualTooLarge,  // The template does not fit the points: not a neutral face, or mislabelled.
 };

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <iostream>
+
 #include "facecap/face/face_model.h"
 #include "facecap/geometry/rotation.h"
 #include "facecap/track/face_template.h"
@@ -58,6 +61,39 @@ TEST(InitialLabellingTest, LabelsTheDefaultFaceModelsLayoutTurnedThirtyDegrees) 
     ASSERT_TRUE(labelling.ok()) << labelling.message;
     ExpectLabelsRight(labelling, frame, layout.size());
   }
+}
+
+TEST(InitialLabellingTest, ACongruentTriangleLabelsWhereSpuriousPointsMoveTheMoments) {
+  // The stress take's first frames: two rigid markers unseen (forehead_center, nose_bridge) and a
+  // cluster of spurious points (hair) to one side move the point cloud's centroid and principal
+  // axes, so that ICP from every sign choice of the statistic method settles on a wrong labelling.
+  const MarkerTemplate layout = MarkerTemplateFromFaceModel(DefaultFaceModel());
+  const Rigid3 pose = HeadPose(20, 5, 0, {10, 0, 20});
+  TakeScript script;
+  script.rig_from_face = [&](int) { return pose; };
+  script.noise_mm = 0.1;
+  script.spurious_points = 2;
+  script.hidden = [](int marker, int) { return marker == 0 || marker == 5; };
+  ScriptedFrame frame = MakeScriptedFrame(layout, script, 0);
+  // Eight points on a helix above the forehead (face frame, mm), as hair would give.
+  for (int i = 0; i < 8; ++i) {
+    const double angle = 0.7 * i;
+    frame.points_in_rig.push_back(
+        pose * Eigen::Vector3d(12 * std::cos(angle), 110 + 3.0 * i, 12 * std::sin(angle)));
+    frame.marker_of_point.push_back(-1);
+  }
+  const int shown = layout.size() - 2;
+
+  InitialLabellingOptions statistic_only;
+  statistic_only.triangle.min_side_mm = 1e6;  // No triangle is long enough: no triangle start.
+  const InitialLabelling from_moments =
+      LabelInitialFrame(layout, frame.points_in_rig, statistic_only);
+  std::cout << "statistic only: " << from_moments.message << "\n";
+  EXPECT_FALSE(from_moments.ok());
+
+  const InitialLabelling labelling = LabelInitialFrame(layout, frame.points_in_rig);
+  ASSERT_TRUE(labelling.ok()) << labelling.message;
+  ExpectLabelsRight(labelling, frame, shown);
 }
 
 TEST(InitialLabellingTest, ExactWithoutNoise) {
