@@ -1,5 +1,6 @@
 #include "facecap/calib/calibration_report.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "facecap/util/atomic_file.h"
@@ -33,11 +34,19 @@ nlohmann::json CalibrationReportJson(const RigCalibration& calibration, const Bo
     for (const RejectedView& view : result.views_rejected) {
       rejected.push_back({{"image", view.name}, {"reason", view.reason}});
     }
+    nlohmann::json views = nlohmann::json::array();
+    for (const ViewError& view : result.view_errors) {
+      views.push_back({{"image", view.name},
+                       {"corners", view.corners},
+                       {"rms_px", view.rms_px},
+                       {"max_px", view.max_px}});
+    }
     const std::array<double, 5> dist = camera.distortion.ToArray();
     report["cameras"].push_back({{"name", result.name},
                                  {"rms_px", result.rms_px},
                                  {"views_used", result.views_used},
                                  {"views_rejected", rejected},
+                                 {"views", views},
                                  {"corners_used", result.corners_used},
                                  {"outlier_corners", result.outlier_corners},
                                  {"single_camera_rms_px", result.single_camera_rms_px},
@@ -94,6 +103,15 @@ void PrintCalibrationReport(const RigCalibration& calibration, std::ostream& out
           << "  baseline " << Format("%.2f", calibration.rig.BaselineMm(i, j)) << " mm  axis angle "
           << Format("%.2f", calibration.rig.AxisAngleDeg(i, j)) << " deg\n";
     }
+  }
+  for (const CameraCalibrationResult& result : calibration.cameras) {
+    const auto worst = std::max_element(
+        result.view_errors.begin(), result.view_errors.end(),
+        [](const ViewError& a, const ViewError& b) { return a.rms_px < b.rms_px; });
+    if (worst == result.view_errors.end()) continue;
+    out << result.name << " worst view " << worst->name << ": rms " << Format("%.3f", worst->rms_px)
+        << " px, max " << Format("%.3f", worst->max_px) << " px over " << worst->corners
+        << " corners\n";
   }
   for (const CameraCalibrationResult& result : calibration.cameras) {
     for (const RejectedView& view : result.views_rejected) {

@@ -17,6 +17,7 @@ namespace facecap {
 
 // {"board", "rms_px", "outlier_corners", "bundle_adjustment": {...},
 //  "cameras": [{"name", "rms_px", "views_used", "views_rejected": [{"image", "reason"}],
+//               "views": [{"image", "corners", "rms_px", "max_px"}] (per used view),
 //               "corners_used", "outlier_corners", "single_camera_rms_px", "k3_estimated",
 //               "k3_evidence", "image_width", "image_height", "fx", "fy", "cx", "cy",
 //               "dist": [k1, k2, p1, p2, k3]}],

@@ -242,6 +242,11 @@ TEST_F(CaptureCalibrationTest, CalibratesFromRenderedImages) {
     }
     EXPECT_NEAR(camera["fx"].get<double>(), e.fx, 1e-9);
     EXPECT_EQ(camera["dist"].size(), 5u);
+    ASSERT_EQ(camera["views"].size(), camera["views_used"].get<size_t>());
+    for (const nlohmann::json& view : camera["views"]) {
+      EXPECT_LE(view["rms_px"].get<double>(), view["max_px"].get<double>()) << view["image"];
+      EXPECT_GT(view["corners"].get<int>(), 0) << view["image"];
+    }
   }
   const double rms = report["rms_px"].get<double>();
   std::cout << "rendered images: focal " << 100 * focal << " %, principal point " << principal_point

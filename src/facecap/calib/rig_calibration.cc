@@ -403,6 +403,8 @@ RigCalibration CalibrateRig(const BoardSpec& board, const std::vector<CameraBoar
     const BoardView& view = board_views[v];
     CameraCalibrationResult& result = states[view.camera].result;
     const Camera& camera = calibration.rig.cameras[view.camera];
+    ViewError view_error{view.view, cameras[view.camera].view_names[view.view]};
+    double view_squared = 0;
     for (int i = 0; i < view.observation->size(); ++i) {
       if (!calibration.bundle_adjustment.inliers[v][i]) {
         ++result.outlier_corners;
@@ -415,9 +417,14 @@ RigCalibration CalibrateRig(const BoardSpec& board, const std::vector<CameraBoar
               .squaredNorm();
       squared_sums[view.camera] += squared;
       total_squared += squared;
+      view_squared += squared;
+      view_error.max_px = std::max(view_error.max_px, std::sqrt(squared));
+      ++view_error.corners;
       ++result.corners_used;
       ++total_corners;
     }
+    view_error.rms_px = std::sqrt(view_squared / std::max(view_error.corners, 1));
+    result.view_errors.push_back(view_error);
   }
   for (size_t c = 0; c < cameras.size(); ++c) {
     CameraCalibrationResult& result = states[c].result;

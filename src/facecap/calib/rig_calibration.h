@@ -54,6 +54,16 @@ struct RejectedView {
   std::string reason;
 };
 
+// One used view's corner errors after the joint adjustment, over the corners it kept: a view
+// far above the others has a poorly detected board (blur, a steep tilt) worth a look.
+struct ViewError {
+  int view = 0;
+  std::string name;
+  int corners = 0;
+  double rms_px = 0;
+  double max_px = 0;
+};
+
 struct CameraCalibrationResult {
   std::string name;
   double rms_px = 0;                // After the joint adjustment, over its inlier corners.
@@ -64,6 +74,7 @@ struct CameraCalibrationResult {
   int corners_used = 0;
   int outlier_corners = 0;
   std::vector<RejectedView> views_rejected;
+  std::vector<ViewError> view_errors;  // Per used view, in view order.
 };
 
 struct RigCalibration {

@@ -196,6 +196,41 @@ TEST(RigCalibrationTest, RobustToGrossCornerOutliers) {
   }
 }
 
+TEST(RigCalibrationTest, ReportsEachViewsCornerErrors) {
+  const Rig truth = MakePaperRig();
+  const BoardSpec board = LargeCharuco();
+  testing::SyntheticBoardViews views = testing::MakeSyntheticBoardViews(
+      truth, board, StandardRigTargetInRig(truth), 24, kNoisePx, kLargeCharucoMinCorners, 1);
+  // Camera 1's view 7 blurred: its corners have 0.6 px of noise per coordinate, not 0.1.
+  std::mt19937 random(3);
+  std::normal_distribution<double> noise(0.0, 0.6);
+  for (Eigen::Vector2d& corner : views.cameras[1].observations[7]->corners_px) {
+    corner += Eigen::Vector2d(noise(random), noise(random));
+  }
+  const RigCalibration calibration = CalibrateRig(board, views.cameras);
+  for (int c = 0; c < truth.size(); ++c) {
+    const CameraCalibrationResult& camera = calibration.cameras[c];
+    ASSERT_EQ(camera.view_errors.size(), 24u) << camera.name;
+    int corners = 0;
+    double squared = 0;
+    for (const ViewError& view : camera.view_errors) {
+      EXPECT_EQ(view.corners, views.cameras[c].observations[view.view]->size()) << view.name;
+      EXPECT_GE(view.max_px, view.rms_px) << view.name;
+      corners += view.corners;
+      squared += view.rms_px * view.rms_px * view.corners;
+      if (c == 1 && view.view == 7) {
+        EXPECT_NEAR(view.rms_px, 0.6 * std::sqrt(2.0), 0.15) << view.name;
+      } else {
+        EXPECT_LT(view.rms_px, 0.25) << view.name;
+      }
+    }
+    // The views' errors make up the camera's.
+    EXPECT_EQ(corners, camera.corners_used) << camera.name;
+    EXPECT_NEAR(std::sqrt(squared / corners), camera.rms_px, 1e-9) << camera.name;
+  }
+  EXPECT_EQ(calibration.cameras[1].view_errors[7].name, views.cameras[1].view_names[7]);
+}
+
 TEST(RigCalibrationTest, RejectsViewsWithReasons) {
   const Rig truth = MakePaperRig();
   const BoardSpec board = Checkerboard();
