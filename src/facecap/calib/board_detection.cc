@@ -72,25 +72,32 @@ std::optional<BoardObservation> DetectCharuco(const cv::Mat& grey, const BoardSp
   if (ids.empty()) return std::nullopt;
   // interpolateCornersCharuco refines each corner in a window large enough to take in the
   // edges of the markers beside it, which pulls the corner off the squares' crossing (by about
-  // half a pixel on the simulated preset). Refined again in a window that stays inside the white
-  // gap between the corner and those markers, (square - marker) / 2 on each side, measured where
-  // the view foreshortens the squares most, the corners become as accurate as a checkerboard's.
+  // half a pixel on the simulated preset). Refined again in a window that stays clear of those
+  // markers, the corners become as accurate as a checkerboard's. A marker's nearest corner lies
+  // on the diagonal of its square, (square - marker) / 2 along both sides from the board corner:
+  // in the image, that share of the square's diagonal. cornerSubPix's window is a square about
+  // the corner, so what must stay outside it is the diagonal's larger image coordinate; a steep,
+  // turned view shears the squares so that one diagonal is far shorter than the sides (measured
+  // on the sides alone, the window took in the markers there and put corners 1-3 px off).
   std::map<int, cv::Point2f> corner_by_id;
   for (size_t i = 0; i < ids.size(); ++i) corner_by_id[ids[i]] = corners[i];
-  double smallest_square_px = std::numeric_limits<double>::infinity();
+  const double gap_share = 0.5 * (spec.square_mm - spec.marker_mm) / spec.square_mm;
+  const auto chebyshev = [](const cv::Point2f& offset) {
+    return std::max(std::abs(offset.x), std::abs(offset.y));
+  };
+  double clear_px = std::numeric_limits<double>::infinity();
   for (const auto& [id, corner] : corner_by_id) {
-    const bool last_column = (id + 1) % spec.CornerCols() == 0;
-    for (const int neighbour : {last_column ? -1 : id + 1, id + spec.CornerCols()}) {
-      const auto found = corner_by_id.find(neighbour);
-      if (found != corner_by_id.end()) {
-        smallest_square_px = std::min(smallest_square_px, cv::norm(found->second - corner));
-      }
-    }
+    if ((id + 1) % spec.CornerCols() == 0) continue;  // Last column: no right neighbour.
+    const auto right = corner_by_id.find(id + 1);
+    const auto below = corner_by_id.find(id + spec.CornerCols());
+    if (right == corner_by_id.end() || below == corner_by_id.end()) continue;
+    const cv::Point2f along_row = right->second - corner, along_column = below->second - corner;
+    clear_px = std::min({clear_px, gap_share * chebyshev(along_row + along_column),
+                         gap_share * chebyshev(along_row - along_column),
+                         0.5 * chebyshev(along_row), 0.5 * chebyshev(along_column)});
   }
-  if (std::isfinite(smallest_square_px)) {
-    const double gap_px =
-        0.5 * (spec.square_mm - spec.marker_mm) / spec.square_mm * smallest_square_px;
-    const int half_window = std::max(2, static_cast<int>(0.8 * gap_px));
+  if (std::isfinite(clear_px)) {
+    const int half_window = std::max(2, static_cast<int>(0.8 * clear_px));
     cv::cornerSubPix(grey, corners, cv::Size(half_window, half_window), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-3));
   }

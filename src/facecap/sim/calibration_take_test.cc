@@ -2,10 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <iostream>
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
+#include "facecap/calib/board_detection.h"
 #include "facecap/camera/rig_io.h"
 #include "facecap/camera/standard_rigs.h"
 #include "facecap/io/csv.h"
@@ -166,6 +171,48 @@ TEST(CalibrationTakeTest, BadBoardSpecsAreRejected) {
       EXPECT_NE(std::string(error.what()).find("--board"), std::string::npos) << error.what();
     }
   }
+}
+
+// facecap's own ChArUco detection (calib/board_detection.h) on the preset's 24 views, steep and
+// turned ones among them: where a view shears the squares, a refinement window sized on their
+// sides took in the markers and put corners 1-3 px off (camera 1, view 12).
+TEST(CalibrationTakeTest, DetectBoardFindsTheCharucoCornersInEveryView) {
+  const fs::path out = TestDir("charuco_detect");
+  const Rig rig = MakePaperRig();
+  CalibrationTakeOptions options;
+  options.board = "charuco:7x5:30:22:DICT_4X4_50";
+  options.show_progress = false;
+  options.target_in_rig = StandardRigTargetInRig(rig);
+  WriteCalibrationTake(rig, options, out);
+
+  const CsvTable corners = ReadCsv(out / "truth" / "board_corners.csv");
+  const BoardSpec spec = ParseBoardSpec(options.board);
+  TakeReader take(out);
+  double squared = 0, worst = 0;
+  int found = 0;
+  for (int view = 0; view < options.views; ++view) {
+    const std::vector<cv::Mat> images = take.ReadFrameSet(view);
+    for (int camera = 0; camera < rig.size(); ++camera) {
+      const std::optional<BoardObservation> seen = DetectBoard(images[camera], spec);
+      if (!seen) continue;
+      const std::vector<cv::Point2d> truth_corners = TruthCorners(corners, view, camera);
+      for (int i = 0; i < seen->size(); ++i) {
+        const cv::Point2d& truth = truth_corners.at(seen->corner_ids[i]);
+        const double error =
+            std::hypot(seen->corners_px[i].x() - truth.x, seen->corners_px[i].y() - truth.y);
+        EXPECT_LT(error, 0.6) << "view " << view << " camera " << camera << " corner "
+                              << seen->corner_ids[i];
+        squared += error * error;
+        worst = std::max(worst, error);
+        ++found;
+      }
+    }
+  }
+  const double rms = std::sqrt(squared / found);
+  std::cout << found << " corners, RMS " << rms << " px, worst " << worst << " px\n";
+  EXPECT_GE(found, 24 * 3 * 15);
+  EXPECT_LT(rms, 0.15);
+  fs::remove_all(out);
 }
 
 }  // namespace
