@@ -20,15 +20,20 @@ Eigen::Vector2d Camera::Undistort(const Eigen::Vector2d& distorted_normalized,
     if (jacobian_at_result != nullptr) jacobian_at_result->setIdentity();
     return distorted_normalized;
   }
-  // Newton's method from the distorted point, with step halving so that a step never makes
-  // the residual worse (it can overshoot where the model bends strongly). The tolerance is far
-  // below a micro-pixel for any focal length facecap meets (1e-12 normalised: a nano-pixel at
-  // f = 1000 px). The 2x2 Newton system is solved by
-  // its explicit inverse: every detection of every frame is undistorted, and a pivoted LU costs
-  // several times more for the same answer.
+  // Newton's method with step halving so that a step never makes the residual worse (it can
+  // overshoot where the model bends strongly). The tolerance is far below a micro-pixel for any
+  // focal length facecap meets (1e-12 normalised: a nano-pixel at f = 1000 px). The 2x2 Newton
+  // system is solved by its explicit inverse: every detection of every frame is undistorted, and
+  // a pivoted LU costs several times more for the same answer.
   constexpr int kMaxIterations = 100;
   constexpr double kTolerance2 = 1e-12 * 1e-12;
-  Eigen::Vector2d estimate = distorted_normalized;
+  // Start from the radial factor's first-order inverse, taken at the distorted radius: its error
+  // is second order in the distortion, where the distorted point's is first order, which saves
+  // one of the three or four Newton steps.
+  const double r2 = distorted_normalized.squaredNorm();
+  const double radial = 1.0 + r2 * (distortion.k1 + r2 * (distortion.k2 + r2 * distortion.k3));
+  Eigen::Vector2d estimate =
+      radial > 0 ? Eigen::Vector2d(distorted_normalized / radial) : distorted_normalized;
   Eigen::Matrix2d jacobian;
   Eigen::Vector2d residual = Distort(estimate, &jacobian) - distorted_normalized;
   double residual2 = residual.squaredNorm();
