@@ -51,13 +51,18 @@ void ExpectIssueSixAccuracy(const Rig& truth, const RigCalibration& calibration,
 BoardSpec LargeCharuco() { return ParseBoardSpec("charuco:14x11:30:22:DICT_4X4_250"); }
 constexpr int kLargeCharucoMinCorners = 40;
 
+// `view_count` views of the large board, each seen by every camera in at least 40 corners.
+testing::SyntheticBoardViews LargeCharucoViews(const Rig& truth, int view_count, unsigned seed) {
+  return testing::MakeSyntheticBoardViews(truth, LargeCharuco(), StandardRigTargetInRig(truth),
+                                          view_count, kNoisePx, kLargeCharucoMinCorners, seed);
+}
+
 BoardSpec Checkerboard() { return ParseBoardSpec("checkerboard:9x6:30"); }
 
 TEST(RigCalibrationTest, ReproducesThePaperRigFromBoardsSeenByAllCameras) {
   const Rig truth = MakePaperRig();
   const BoardSpec board = LargeCharuco();
-  const testing::SyntheticBoardViews views = testing::MakeSyntheticBoardViews(
-      truth, board, StandardRigTargetInRig(truth), 24, kNoisePx, kLargeCharucoMinCorners, 1);
+  const testing::SyntheticBoardViews views = LargeCharucoViews(truth, 24, 1);
   const RigCalibration calibration = CalibrateRig(board, views.cameras);
   ExpectIssueSixAccuracy(truth, calibration, "all cameras");
   for (const CameraCalibrationResult& camera : calibration.cameras) {
@@ -100,8 +105,7 @@ TEST(RigCalibrationTest, EstimatesK3WhereTheCornersShowIt) {
   Rig truth = MakePaperRig();
   truth.cameras[1].distortion.k3 = 6.0;
   const BoardSpec board = LargeCharuco();
-  const testing::SyntheticBoardViews views = testing::MakeSyntheticBoardViews(
-      truth, board, StandardRigTargetInRig(truth), 24, kNoisePx, kLargeCharucoMinCorners, 4);
+  const testing::SyntheticBoardViews views = LargeCharucoViews(truth, 24, 4);
   const RigCalibration calibration = CalibrateRig(board, views.cameras);
   for (int c = 0; c < truth.size(); ++c) {
     const CameraCalibrationResult& camera = calibration.cameras[c];
@@ -170,8 +174,7 @@ TEST(RigCalibrationTest, FullCheckerboardViews) {
 TEST(RigCalibrationTest, RobustToGrossCornerOutliers) {
   const Rig truth = MakePaperRig();
   const BoardSpec board = LargeCharuco();
-  testing::SyntheticBoardViews views = testing::MakeSyntheticBoardViews(
-      truth, board, StandardRigTargetInRig(truth), 24, kNoisePx, kLargeCharucoMinCorners, 1);
+  testing::SyntheticBoardViews views = LargeCharucoViews(truth, 24, 1);
   // 15 corners (a few per camera) moved by 8-40 px, as a mis-detected corner would be.
   std::mt19937 random(5);
   std::uniform_int_distribution<int> camera_index(0, 2), view_index(0, 23);
@@ -199,8 +202,7 @@ TEST(RigCalibrationTest, RobustToGrossCornerOutliers) {
 TEST(RigCalibrationTest, ReportsEachViewsCornerErrors) {
   const Rig truth = MakePaperRig();
   const BoardSpec board = LargeCharuco();
-  testing::SyntheticBoardViews views = testing::MakeSyntheticBoardViews(
-      truth, board, StandardRigTargetInRig(truth), 24, kNoisePx, kLargeCharucoMinCorners, 1);
+  testing::SyntheticBoardViews views = LargeCharucoViews(truth, 24, 1);
   // Camera 1's view 7 blurred: its corners have 0.6 px of noise per coordinate, not 0.1.
   std::mt19937 random(3);
   std::normal_distribution<double> noise(0.0, 0.6);

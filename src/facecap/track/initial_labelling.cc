@@ -85,7 +85,10 @@ InitialLabelling LabelInitialFrame(const MarkerTemplate& layout,
   for (const Rigid3& start : starts) {
     AssignmentIcpResult icp = RegisterByAssignment(neutral, points_in_rig, start, options.icp);
     if (!icp.ok) {
-      failures.push_back("ICP: " + icp.message);
+      const std::string failure = "ICP: " + icp.message;
+      if (std::find(failures.begin(), failures.end(), failure) == failures.end()) {
+        failures.push_back(failure);
+      }
       continue;
     }
     if (!best.ok || icp.assigned > best.assigned ||
