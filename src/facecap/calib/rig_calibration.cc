@@ -116,7 +116,8 @@ ZhangFit FitZhang(const std::vector<Eigen::Vector3d>& corners_in_board,
 // term it follows a chi-square law with one degree of freedom; with a narrow lens (r <= 0.33 at
 // f = 1200 px over 640x480) an unneeded k3 trades off against k2 and bends the model where no
 // corner was seen (seen: 0.32 px at the image corners against 0.12 px with k3 held at 0).
-double K3Evidence(const ZhangFit& free_k3, const ZhangFit& without_k3, int views) {
+double K3Evidence(const ZhangFit& free_k3, const ZhangFit& without_k3) {
+  const int views = static_cast<int>(free_k3.cam_from_board.size());
   const int degrees_of_freedom = 2 * free_k3.corners - (9 + 6 * views);
   if (degrees_of_freedom <= 0 || free_k3.squared_error_sum_px2 <= 0) return 0;
   const double noise_variance_px2 = free_k3.squared_error_sum_px2 / degrees_of_freedom;
@@ -168,8 +169,7 @@ void CalibrateSingleCamera(const std::vector<Eigen::Vector3d>& corners_in_board,
     if (worst_error <= options.max_view_error_px) {
       const ZhangFit without_k3 =
           FitZhang(corners_in_board, views, state->used_views, cv::CALIB_FIX_K3);
-      state->result.k3_evidence =
-          K3Evidence(free_k3, without_k3, static_cast<int>(state->used_views.size()));
+      state->result.k3_evidence = K3Evidence(free_k3, without_k3);
       state->result.k3_estimated = state->result.k3_evidence >= options.min_k3_evidence;
       const ZhangFit& chosen = state->result.k3_estimated ? free_k3 : without_k3;
       state->result.single_camera_rms_px = std::sqrt(chosen.squared_error_sum_px2 / chosen.corners);

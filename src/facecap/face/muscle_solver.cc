@@ -67,7 +67,6 @@ MuscleSolver::MuscleSolver(Eigen::MatrixXd displacement_basis, const MuscleSolve
     : anchored_solver_(MakeSolver(displacement_basis, options, /*anchored=*/true)),
       solver_(MakeSolver(std::move(displacement_basis), options, /*anchored=*/false)),
       max_standard_error_per_mm_(options.max_standard_error_per_mm) {
-  const int n = contractions();
   const Eigen::MatrixXd& basis = solver_.design();
   normal_with_anchor_ = basis.transpose() * basis;
   normal_with_anchor_.diagonal().array() += kAnchorWeightMm * kAnchorWeightMm;
