@@ -635,11 +635,15 @@ Plane FitPlane(const std::vector<RingPixel>& ring_pixels, Use use) {
 }
 
 // The element at index size / 2 of `values` (>= 0, not empty) in ascending order; reorders them.
-// A counting pass over unit-wide bins finds the bin that holds it, and only that bin's few values
-// are selected among: a third of std::nth_element's time on a ring of 100-200 residuals.
+// A counting pass over bins a quarter grey level wide finds the bin that holds it, and only that
+// bin's few values are selected among: a third of std::nth_element's time on a ring of 100-200
+// residuals.
 double MiddleElement(std::vector<double>& values, std::vector<int>& bins) {
-  constexpr int kBins = 256;  // Residuals of 8-bit greys; the last bin holds everything above.
-  const auto bin_of = [](double value) { return std::min(static_cast<int>(value), kBins - 1); };
+  constexpr double kBinsPerGrey = 4;
+  constexpr int kBins = 256;  // The last holds everything from 64 grey levels on.
+  const auto bin_of = [](double value) {
+    return value < (kBins - 1) / kBinsPerGrey ? static_cast<int>(kBinsPerGrey * value) : kBins - 1;
+  };
   bins.assign(kBins, 0);
   for (const double value : values) ++bins[bin_of(value)];
   int rank = static_cast<int>(values.size() / 2), bin = 0;
@@ -704,6 +708,17 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
     for (int q = 0; q < ms; ++q) other_row[q] &= ~self_row[q];
   }
   auto dilate = [&](const uint64_t* source, uint64_t* target) {
+    if (ms == 2) {  // The patch fits one word a row (pw <= 64): nearly every marker.
+      const uint64_t tail = LowBits(pw);
+      for (int j = 0; j < ph; ++j) {
+        uint64_t a = source[2 * j];
+        if (j > 0) a |= source[2 * j - 2];
+        if (j + 1 < ph) a |= source[2 * j + 2];
+        target[2 * j] = (a | a << 1 | a >> 1) & tail;
+        target[2 * j + 1] = 0;
+      }
+      return;
+    }
     uint64_t* column_or = s.or_row.data();
     for (int j = 0; j < ph; ++j) {
       const uint64_t* r1 = source + static_cast<size_t>(j) * ms;
@@ -809,26 +824,31 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
     const uint8_t* pixels = grey.ptr<uint8_t>(patch.y0 + j) + patch.x0;
     const size_t row = static_cast<size_t>(j) * ms;
     const double v = patch.y0 + j - oy;
+    const double row_plane = plane_a + plane_c * v;
+    // The row's sums first, then its share of the moments in v: fewer products per pixel.
+    double row_w = 0, row_wu = 0, row_wuu = 0;
     for (int q = 0; q < ms - 1; ++q) {
       uint64_t bits = grown[row + q] & ~other[row + q];
       while (bits != 0) {
         const int i = q * 64 + std::countr_zero(bits);
         bits &= bits - 1;
         const double u = patch.x0 + i - ox;
-        // In the reference detector's order of operations, so that the two agree to the last bit.
-        const double background = sign * (plane_a + plane_b * u + plane_c * v);
+        const double background = sign * (row_plane + plane_b * u);
         const double step = plateau - background;
         if (step < kMinCoverageStep) continue;
         const double weight =
             std::clamp((sign * pixels[i] - background) / step - floor_share, 0.0, cap);
-        w_sum += weight;
-        wu += weight * u;
-        wv += weight * v;
-        wuu += weight * u * u;
-        wuv += weight * u * v;
-        wvv += weight * v * v;
+        row_w += weight;
+        row_wu += weight * u;
+        row_wuu += weight * u * u;
       }
     }
+    w_sum += row_w;
+    wu += row_wu;
+    wuu += row_wuu;
+    wv += row_w * v;
+    wuv += row_wu * v;
+    wvv += row_w * v * v;
   }
   if (!(w_sum > 0)) return false;
   const double cu = wu / w_sum, cv = wv / w_sum;
