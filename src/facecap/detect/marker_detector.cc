@@ -980,6 +980,11 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
   const int max_growth =
       2 * static_cast<int>(std::ceil(std::sqrt(static_cast<double>(options_.max_area_px))));
 
+  // A window examines its disc's square grown by centroid_grow_px: a region's centroid is a
+  // weighted mean of its grown pixels, so only a region whose box so grown reaches the disc can
+  // hold a centroid inside it, and every such region (but one curling round the disc without
+  // coming within centroid_grow_px of it, which no marker does) has a pixel in there.
+  const int reach = options_.centroid_grow_px;
   std::vector<PixelRect> first_rects(windows.size());
   for (size_t w = 0; w < windows.size(); ++w) {
     const SearchWindow& window = windows[w];
@@ -994,7 +999,7 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
     const int x1 = static_cast<int>(std::floor(std::min(window.x_px + window.radius_px, 1e6))) + 1;
     const int y0 = static_cast<int>(std::floor(std::max(window.y_px - window.radius_px, -1e6)));
     const int y1 = static_cast<int>(std::floor(std::min(window.y_px + window.radius_px, 1e6))) + 1;
-    first_rects[w] = {x0, y0, x1, y1};
+    first_rects[w] = {x0 - reach, y0 - reach, x1 + reach, y1 + reach};
   }
   if (options_.threshold_mode == GradientThresholdMode::kFixed) {
     result.gradient_threshold = options_.gradient_threshold;
@@ -1036,9 +1041,17 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
     if (members[c].empty()) continue;
     PixelRect bounds = first_rects[members[c].front()];
     for (const int w : members[c]) bounds = BoundingRect(bounds, first_rects[w]);
-    const auto overlaps_a_square = [&](const PixelRect& b) {
-      return std::any_of(members[c].begin(), members[c].end(),
-                         [&](int w) { return Overlap(b, first_rects[w]); });
+    // Whether a region's box, grown by `reach`, comes within a member's disc: only such a region
+    // can hold a centroid inside one.
+    const auto reaches_a_disc = [&](const PixelRect& b) {
+      return std::any_of(members[c].begin(), members[c].end(), [&](int w) {
+        const SearchWindow& window = windows[w];
+        const double dx =
+            std::max({b.x0 - reach - window.x_px, 0.0, window.x_px - (b.x1 - 1 + reach)});
+        const double dy =
+            std::max({b.y0 - reach - window.y_px, 0.0, window.y_px - (b.y1 - 1 + reach)});
+        return dx * dx + dy * dy <= window.radius_px * window.radius_px;
+      });
     };
     PixelRect wanted = bounds;
     PixelRect rect = Clip(wanted, width, height);
@@ -1050,9 +1063,10 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
       PixelRect grown = wanted;
       for (const Component& component : s.components) {
         if (component.area > options_.max_area_px || component.encloses_large_hole) continue;
+        if (!component.cut_by_rect && component.area < options_.min_area_px) continue;
         if (MeasurableWithin(component, rect, width, height, margin)) continue;
         const PixelRect& b = component.bbox;
-        if (!overlaps_a_square(b)) continue;
+        if (!reaches_a_disc(b)) continue;
         if (b.x0 - margin < rect.x0 && rect.x0 > 0)
           grown.x0 = std::max(wanted.x0 - kGrowStep, bounds.x0 - max_growth);
         if (b.y0 - margin < rect.y0 && rect.y0 > 0)
@@ -1076,7 +1090,7 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
           component.encloses_large_hole)
         continue;
       if (!MeasurableWithin(component, rect, width, height, margin)) continue;
-      if (!overlaps_a_square(component.bbox)) continue;
+      if (!reaches_a_disc(component.bbox)) continue;
       auto [measured, first_time] = s.measured_regions.try_emplace(component.key);
       if (first_time) {
         if (result.candidates == options_.max_candidates) {

@@ -167,8 +167,9 @@ class MarkerDetector {
   MarkerDetectionResult Detect(const cv::Mat& image);
 
   // Only inside `windows`. With the fixed threshold the detections are exactly the full-frame
-  // detections whose centroid lies inside a window. Windows whose squares overlap or nearly
-  // touch are examined together, in the bounding rect of their squares (a region cut by its
+  // detections whose centroid lies inside a window (of regions that come within
+  // centroid_grow_px of the window's disc: every marker does). Windows whose squares overlap or
+  // nearly touch are examined together, in the bounding rect of their squares (a region cut by its
   // border is re-examined in a larger area until it is whole), and every region is measured
   // once. Throws for a bad image or a window with a non-finite centre or a radius <= 0 (naming
   // the window).

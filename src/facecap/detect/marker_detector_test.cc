@@ -260,14 +260,18 @@ TEST(MarkerDetector, PartlyCutDiscsAreFoundAndFlaggedAtTheImageBorder) {
     if (i == 1 || i == 5) {
       // Merged with the occluder's strong edge the region is no longer round: it is either
       // dropped or reported on the part seen, never on the hidden side.
-      if (match[i] >= 0) EXPECT_LT(result.detections[match[i]].x_px, markers[i].x_px);
+      if (match[i] >= 0) {
+        EXPECT_LT(result.detections[match[i]].x_px, markers[i].x_px);
+      }
       continue;
     }
     ASSERT_GE(match[i], 0) << "marker " << i;
     const MarkerDetection& d = result.detections[match[i]];
     EXPECT_EQ(d.touches_image_border, i >= 8) << "marker " << i;
     // One disc each, noise and all: the per-disc error, a little above the RMS bound.
-    if (i < 8) EXPECT_LT(std::hypot(d.x_px - markers[i].x_px, d.y_px - markers[i].y_px), 0.1);
+    if (i < 8) {
+      EXPECT_LT(std::hypot(d.x_px - markers[i].x_px, d.y_px - markers[i].y_px), 0.1);
+    }
   }
   for (const MarkerDetection& d : result.detections)
     EXPECT_FALSE(d.x_px > markers[1].x_px + 1 && d.x_px < markers[1].x_px + 30 &&
