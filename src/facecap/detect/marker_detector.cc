@@ -222,17 +222,24 @@ struct MarkerDetector::Scratch {
 
 namespace {
 
+// A function compiled twice, for AVX2 and for the baseline instruction set, the one to run chosen
+// when the program loads (x86-64 with GCC's function multiversioning; elsewhere once, as usual).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define FACECAP_ALSO_FOR_AVX2 __attribute__((target_clones("avx2", "default")))
+#else
+#define FACECAP_ALSO_FOR_AVX2
+#endif
+
 // Writes the edge decisions (|gx| + |gy| >= threshold) of image row y, columns [xa, xb), to
 // out[0, xb - xa). Requires 1 <= y <= height - 2 and 1 <= xa <= xb <= width - 1. One fused pass:
 // the separable Sobel (vertical smoothing and difference, then horizontal), magnitude and
 // threshold in 16-bit integers, in loops the compiler vectorises. Where the image row allows, the
 // loops run on to a multiple of 16 columns, so that a window's short rows need no scalar tail;
 // returns the number of magnitudes computed (>= xb - xa, those beyond are of the columns after).
-// Compiled twice, for AVX2 and for the baseline instruction set, and chosen when the program loads:
-// the wider registers halve the time of the image passes where the machine has them, as OpenCV's
-// own kernels choose theirs.
-__attribute__((target_clones("avx2", "default"))) int SobelMagnitudeRow(
-    const cv::Mat& grey, int y, int xa, int xb, MarkerDetector::Scratch& s) {
+// Also compiled for AVX2: the wider registers halve the time of the image passes where the
+// machine has them, as OpenCV's own kernels choose theirs.
+FACECAP_ALSO_FOR_AVX2 int SobelMagnitudeRow(const cv::Mat& grey, int y, int xa, int xb,
+                                            MarkerDetector::Scratch& s) {
   const int rounded = (xb - xa + 15) / 16 * 16;
   const int n = xa + rounded + 1 <= grey.cols ? rounded : xb - xa;
   const uint8_t* r0 = grey.ptr<uint8_t>(y - 1) + xa - 1;
@@ -263,10 +270,9 @@ __attribute__((target_clones("avx2", "default"))) int SobelMagnitudeRow(
 // Edge decisions of a row: the magnitude at least `threshold` and, when `side_sign` is +1 (bright
 // markers) or -1 (dark), the pixel on the marker's side of the edge by more than `side_margin`
 // (in the x16 units of Scratch::side); 0: either side. Compiled like SobelMagnitudeRow.
-__attribute__((target_clones("avx2", "default"))) void ThresholdRow(const uint16_t* magnitude,
-                                                                    const int16_t* side, int n,
-                                                                    int threshold, int side_sign,
-                                                                    int side_margin, uint8_t* out) {
+FACECAP_ALSO_FOR_AVX2 void ThresholdRow(const uint16_t* magnitude, const int16_t* side, int n,
+                                        int threshold, int side_sign, int side_margin,
+                                        uint8_t* out) {
   const uint16_t t = static_cast<uint16_t>(threshold);
   if (side_sign == 0) {
     for (int i = 0; i < n; ++i) out[i] = magnitude[i] >= t ? 1 : 0;

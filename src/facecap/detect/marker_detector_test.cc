@@ -411,6 +411,31 @@ TEST(MarkerDetector, WindowModeWithAutomaticThresholdFindsTheMarkers) {
   EXPECT_EQ(Measure(scene.markers, detector.Detect(scene.image).detections).found, 60);
 }
 
+// A window measures only the regions that can hold a centroid inside its disc: those whose box,
+// grown by centroid_grow_px, reaches the disc. A marker cut by the corner of the window's square
+// is neither followed beyond the square nor measured; one across the disc's rim is measured and,
+// its centroid outside, not listed.
+TEST(MarkerDetector, WindowModeMeasuresOnlyTheRegionsThatCanReachTheDisc) {
+  SyntheticImageOptions image_options;
+  image_options.width = 200;
+  image_options.height = 160;
+  const std::vector<SyntheticMarker> markers = {{100, 80}, {114.5, 65.5}, {100, 95}};
+  const cv::Mat image = RenderSyntheticMarkers(image_options, markers);
+  MarkerDetectorOptions options;
+  options.centroid_grow_px = 0;  // The window's square is then exactly what is examined first.
+  MarkerDetector detector(options);
+  ASSERT_EQ(detector.Detect(image).detections.size(), 3u);
+  // Radius 12 at (100, 80), square [88, 112]: three pixels of marker 1 show in its corner
+  // (x >= 111, y <= 69), their box 15.6 px from the centre; marker 2's region starts 10.5 px
+  // below the centre.
+  const MarkerDetectionResult result = detector.DetectInWindows(image, {{100, 80, 12}});
+  EXPECT_EQ(result.candidates, 2);
+  ASSERT_EQ(result.detections.size(), 1u);
+  EXPECT_NEAR(result.detections[0].x_px, 100, 0.05);
+  EXPECT_NEAR(result.detections[0].y_px, 80, 0.05);
+  EXPECT_EQ(result.window_detections[0], std::vector<int>{0});
+}
+
 TEST(MarkerDetector, BadWindowsAreRejectedNamingTheWindow) {
   const Scene scene = ClearDiscs(2);
   MarkerDetector detector;
