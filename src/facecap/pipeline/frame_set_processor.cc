@@ -60,13 +60,14 @@ void FrameSetProcessor::DetectAll(std::span<const cv::Mat> images,
     for (int c = 0; c < cameras; ++c) {
       const Camera& camera = rig_.cameras[c];
       windows_[c].clear();
-      for (const Eigen::Vector3d& position : prediction->positions_in_rig) {
+      for (size_t m = 0; m < prediction->positions_in_rig.size(); ++m) {
+        const Eigen::Vector3d& position = prediction->positions_in_rig[m];
         const double depth = (camera.cam_from_rig * position).z();
         if (depth <= 0) continue;
         const std::optional<Eigen::Vector2d> pixel = camera.Project(position);
         if (!pixel) continue;
         const double radius_px =
-            std::max(camera.fx, camera.fy) * prediction->search_radius_mm / depth +
+            std::max(camera.fx, camera.fy) * prediction->search_radius_mm[m] / depth +
             options_.window_margin_px;
         windows_[c].push_back({pixel->x(), pixel->y(), radius_px});
       }

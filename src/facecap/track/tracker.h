@@ -212,7 +212,11 @@ struct TrackerPrediction {
   // Predicted position of every marker (template order) in the rig frame; empty before the
   // initial stage.
   std::vector<Eigen::Vector3d> positions_in_rig;
-  double search_radius_mm = 0.0;  // The match radius: a window must hold this sphere.
+  // Per marker, the radius of the sphere around its prediction that a search window must hold
+  // (mm): the match radius, and for a marker not seen in the last labelled frame the recovery's
+  // candidate radius, the farthest from its prediction that any stage takes a point for it (a
+  // mouth marker lost while the jaw opens is found again there, not only within the gate).
+  std::vector<double> search_radius_mm;
 };
 
 class Tracker {

@@ -207,7 +207,7 @@ TEST(TrackerTest, EvaluateLeavesTheStateAndPredictionsLeadTheDetector) {
   const ScriptedFrame truth = MakeScriptedFrame(tracker.layout(), script, 10);
   for (int m = 0; m < 50; ++m) {
     EXPECT_LT((next.positions_in_rig[m] - truth.truth_in_rig[m]).norm(),
-              0.5 * next.search_radius_mm);
+              0.5 * next.search_radius_mm[m]);
   }
   const TrackedFrame first = tracker.Evaluate(10, 10 / kFps, truth.points_in_rig);
   const TrackedFrame again = tracker.Evaluate(10, 10 / kFps, truth.points_in_rig);
@@ -216,6 +216,31 @@ TEST(TrackerTest, EvaluateLeavesTheStateAndPredictionsLeadTheDetector) {
   tracker.Commit(first);
   EXPECT_EQ(tracker.summary().frames, 11);
   EXPECT_THROW(tracker.Evaluate(10, 10 / kFps, truth.points_in_rig), Error);
+}
+
+// A marker hidden in the last frame is searched for as far from its prediction as the recovery
+// takes points for a lost marker, the others within the match gate: a window that held only the
+// gate lost a mouth marker that moved while hidden, for good.
+TEST(TrackerTest, AMarkerHiddenInTheLastFrameIsSearchedForWider) {
+  TrackerOptions options = Options();
+  options.recovery.candidate_radius_mm = 9.0;
+  options.match_radius_mm = 4.0;
+  Tracker tracker(MakeTestTemplate(), options);
+  TakeScript script;
+  script.rig_from_face = SmoothPose;
+  constexpr int kHidden = 7;
+  script.hidden = [](int marker, int frame) { return marker == kHidden && frame >= 8; };
+  RunTake(tracker, script, 10);
+  const TrackerPrediction next = tracker.PredictNext();
+  ASSERT_EQ(next.search_radius_mm.size(), 50u);
+  for (int m = 0; m < 50; ++m) {
+    EXPECT_EQ(next.search_radius_mm[m], m == kHidden ? 9.0 : 4.0) << "marker " << m;
+  }
+  // Seen again, it is searched for within the gate once more.
+  script.hidden = [](int, int) { return false; };
+  const ScriptedFrame truth = MakeScriptedFrame(tracker.layout(), script, 10);
+  ASSERT_TRUE(tracker.Track(10, 10 / kFps, truth.points_in_rig).markers[kHidden].valid());
+  EXPECT_EQ(tracker.PredictNext().search_radius_mm[kHidden], 4.0);
 }
 
 // A scripted 300-frame take: head rotations up to 35 degrees, 60 mm translations, a fast turn
