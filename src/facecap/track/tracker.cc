@@ -729,12 +729,11 @@ TrackerPrediction Tracker::PredictNext() const {
   const Prediction prediction = Predict(last_frame_ + 1);
   next.positions_in_rig =
       PredictInRig(prediction.rig_from_face, neutral_in_face_, prediction.displacement_in_face);
+  const double lost_radius_mm =
+      std::max(options_.match_radius_mm, options_.recovery.candidate_radius_mm);
   next.search_radius_mm.assign(layout_.size(), options_.match_radius_mm);
   for (int m = 0; m < layout_.size(); ++m) {
-    if (!history_.back().displacement_in_face[m]) {
-      next.search_radius_mm[m] =
-          std::max(options_.match_radius_mm, options_.recovery.candidate_radius_mm);
-    }
+    if (!history_.back().displacement_in_face[m]) next.search_radius_mm[m] = lost_radius_mm;
   }
   if (!last_case_) {
     next.reason = "the last frame was discarded";
