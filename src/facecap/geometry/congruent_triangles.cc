@@ -53,15 +53,19 @@ std::int64_t Cell(double length, double cell_size) {
 }
 
 // 3 + the reference points outside the triangle that `current_from_reference` maps within
-// `radius` of some current point.
+// `radius` of some current point; counting stops, short of the full count, once the points left
+// cannot lift it to `needed` (a search for a large support rejects most poses after a few points).
 int CountSupport(std::span<const Eigen::Vector3d> reference_points,
                  std::span<const Eigen::Vector3d> current_points,
                  const std::array<int, 3>& triangle, const Rigid3& current_from_reference,
-                 double radius) {
+                 double radius, int needed) {
   int support = 3;
+  int left = static_cast<int>(reference_points.size()) - 3;  // Not yet examined.
   const double radius_squared = radius * radius;
   for (int r = 0; r < static_cast<int>(reference_points.size()); ++r) {
     if (r == triangle[0] || r == triangle[1] || r == triangle[2]) continue;
+    if (support + left < needed) break;
+    --left;
     const Eigen::Vector3d mapped = current_from_reference * reference_points[r];
     for (const Eigen::Vector3d& current : current_points) {
       if ((current - mapped).squaredNorm() <= radius_squared) {
@@ -187,7 +191,7 @@ CongruentTriangleMatch FindLargestCongruentTriangle(
             const int support =
                 options.min_support > 3
                     ? CountSupport(reference_points, current_points, reference.vertices,
-                                   pose.q_from_p, options.support_radius_mm)
+                                   pose.q_from_p, options.support_radius_mm, options.min_support)
                     : 3;
             if (support < options.min_support) continue;
             found = true;
@@ -209,7 +213,8 @@ CongruentTriangleMatch FindLargestCongruentTriangle(
   }
   best.status = CongruentTriangleStatus::kFound;
   best.support = CountSupport(reference_points, current_points, best.reference_indices,
-                              best.current_from_reference, options.support_radius_mm);
+                              best.current_from_reference, options.support_radius_mm,
+                              /*needed=*/0);
   return best;
 }
 

@@ -357,6 +357,35 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       outcome = CaseOutcome{};
       outcome.message = "no congruent triangle: " + triangle.message;
     }
+    // Then NOTES.md 4.2's own reference set: every marker labelled in the last labelled frame,
+    // where it is predicted now. A turned head or hair leaves too few rigid markers in view for a
+    // triangle with support, or their few triangles congruent by chance with wrong points; the
+    // whole face has many more triangles, and a pose must then map as many of its markers onto
+    // points as the match threshold asks, which no chance congruence does.
+    if (!outcome.ok) {
+      std::vector<Eigen::Vector3d> labelled_in_face;
+      for (int m = 0; m < markers; ++m) {
+        if (history_.back().displacement_in_face[m]) {
+          labelled_in_face.push_back(neutral_in_face_[m] + prediction.displacement_in_face[m]);
+        }
+      }
+      CongruentTriangleOptions whole_face = options_.triangle;
+      whole_face.min_support = std::max(whole_face.min_support, result.match_threshold);
+      whole_face.max_reference_points = std::max(whole_face.max_reference_points, markers);
+      const CongruentTriangleMatch face_triangle =
+          FindLargestCongruentTriangle(labelled_in_face, points_in_rig, whole_face);
+      const std::string rigid_message = outcome.message;
+      if (face_triangle.found()) {
+        outcome = match_under(face_triangle.current_from_reference);
+      } else {
+        outcome = CaseOutcome{};
+        outcome.message = "no congruent triangle: " + face_triangle.message;
+      }
+      if (!outcome.ok) {
+        outcome.message =
+            "rigid markers: " + rigid_message + "; all labelled markers: " + outcome.message;
+      }
+    }
   }
   if (!outcome.ok) {
     log += "; case 2: " + outcome.message;

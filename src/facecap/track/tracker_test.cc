@@ -115,27 +115,60 @@ TEST(TrackerTest, SuddenJumpIsServedByCaseTwo) {
   EXPECT_EQ(tracker.summary().cases.at(2), 1);
 }
 
-TEST(TrackerTest, TooFewRigidMarkersForATriangleGoToCaseThree) {
-  const MarkerTemplate layout = MakeTestTemplate();
-  Tracker tracker(layout, Options());
+// A jump seen with only three rigid markers.
+TakeScript JumpWithThreeRigidMarkers(const MarkerTemplate& layout) {
   TakeScript script;
   script.rig_from_face = [](int f) {
     return f < 10 ? HeadPose(0, 0, 0) : HeadPose(-12, 6, 3, {-25, 10, 15});
   };
   script.noise_mm = 0.05;
-  // At the jump only three rigid markers are seen: no congruent triangle has the support of a
-  // fourth rigid marker.
   const std::vector<int> rigid = layout.RigidIndices();
   script.hidden = [rigid](int m, int f) {
     return f == 10 && (m == rigid[1] || m == rigid[2] || m == rigid[4] || m == rigid[5]);
   };
-  const TakeResult take = RunTake(tracker, script, 14);
+  return script;
+}
+
+TEST(TrackerTest, TooFewRigidMarkersForATriangleAreHelpedByTheWholeFace) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  Tracker tracker(layout, Options());
+  // No triangle of the three rigid markers has the support of a fourth; the triangles of every
+  // marker labelled in frame 9 do (NOTES.md 4.2).
+  const TakeResult take = RunTake(tracker, JumpWithThreeRigidMarkers(layout), 14);
   ExpectAllLabelsRight(take);
-  EXPECT_EQ(take.frames[10].tracking_case, TrackingCase::kStatistic) << take.frames[10].message;
-  EXPECT_NE(take.frames[10].message.find("case 2: "), std::string::npos) << take.frames[10].message;
+  EXPECT_EQ(take.frames[10].tracking_case, TrackingCase::kCongruentTriangle)
+      << take.frames[10].message;
+  EXPECT_NE(take.frames[10].message.find("case 1: "), std::string::npos) << take.frames[10].message;
   EXPECT_EQ(take.frames[10].CountState(TrackedMarkerState::kMissing), 4);
   EXPECT_EQ(take.frames[10].rigid_markers_used, 3);
   // The four come back under their own names.
+  EXPECT_EQ(take.frames[11].CountState(TrackedMarkerState::kMissing), 0);
+  EXPECT_EQ(tracker.summary().cases.at(2), 1);
+}
+
+TEST(TrackerTest, NoCongruentTriangleWithSupportGoesToCaseThree) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  Tracker tracker(layout, Options());
+  TakeScript script = JumpWithThreeRigidMarkers(layout);
+  // At the jump every other marker also lies 3.5 mm from where frame 9 predicts it, beyond the
+  // triangle search's support radius (3 mm) but within the match radius (4 mm): only the
+  // statistic method's pose, refined by ICP, explains the frame.
+  const std::vector<int> rigid = layout.RigidIndices();
+  script.extra_displacement = [rigid](int m, int f) -> Eigen::Vector3d {
+    if (f != 10 || std::find(rigid.begin(), rigid.end(), m) != rigid.end()) {
+      return Eigen::Vector3d::Zero();
+    }
+    return 3.5 * Eigen::Vector3d(std::sin(1.7 * m), std::cos(2.3 * m), std::sin(0.9 * m + 1))
+                     .normalized();
+  };
+  const TakeResult take = RunTake(tracker, script, 14);
+  ExpectAllLabelsRight(take);
+  EXPECT_EQ(take.frames[10].tracking_case, TrackingCase::kStatistic) << take.frames[10].message;
+  EXPECT_NE(take.frames[10].message.find("case 2: rigid markers: "), std::string::npos)
+      << take.frames[10].message;
+  EXPECT_NE(take.frames[10].message.find("all labelled markers: "), std::string::npos)
+      << take.frames[10].message;
+  EXPECT_EQ(take.frames[10].CountState(TrackedMarkerState::kMissing), 4);
   EXPECT_EQ(take.frames[11].CountState(TrackedMarkerState::kMissing), 0);
   EXPECT_EQ(tracker.summary().cases.at(3), 1);
 }
