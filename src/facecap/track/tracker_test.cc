@@ -319,6 +319,38 @@ TakeScript StressScript(const MarkerTemplate& layout) {
 // A marker that speeds up to 5 mm a frame and stops dead: Eq. 2 carries the motion on by more
 // than a frame's travel, beyond the match radius of 4 mm; the marker is found where it last was
 // (the second hypothesis) instead of going missing for a frame.
+// The mouth corner and the nasolabial fold above it are drawn up and out by 8 mm (a smile), hidden
+// from frame 20 to 49 while that fades, and seen again: both are predicted where they were, and the
+// corner's gate holds the fold's point, 3.2 mm from the corner's prediction, while its own and the
+// fold's lie 8 mm from theirs.
+TakeResult RunFadedPairTake(const TrackerOptions& options) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  const int corner = layout.IndexOf("mouth_corner_left");
+  const int fold = layout.IndexOf("nasolabial_lower_left");
+  TakeScript script;
+  script.rig_from_face = SmoothPose;
+  script.noise_mm = 0.05;
+  script.hidden = [=](int m, int f) { return (m == corner || m == fold) && f >= 20 && f < 50; };
+  script.extra_displacement = [=](int m, int f) -> Eigen::Vector3d {
+    if (m != corner && m != fold) return Eigen::Vector3d::Zero();
+    // Up over frames 5-12 (after the neutral start the initial stage needs), down over 25-40.
+    return Eigen::Vector3d(4, 7, 0) *
+           std::clamp(std::min((f - 5) / 7.0, (40 - f) / 15.0), 0.0, 1.0);
+  };
+  Tracker tracker(layout, options);
+  return RunTake(tracker, script, 60);
+}
+
+TEST(TrackerTest, MarkersLostTogetherComeBackUnderTheirOwnNames) {
+  const TakeResult take = RunFadedPairTake(Options());
+  ExpectAllLabelsRight(take);
+  EXPECT_EQ(take.frames[50].CountState(TrackedMarkerState::kMissing), 0);
+  // Sought one by one (an offset gate no point can meet), the corner takes the fold's point.
+  TrackerOptions one_by_one = Options();
+  one_by_one.lost_groups.gate_mm = 1e-9;
+  EXPECT_GT(RunFadedPairTake(one_by_one).wrong_labels, 0);
+}
+
 TEST(TrackerTest, AMarkerThatStopsDeadIsFoundWhereItLastWas) {
   const MarkerTemplate layout = MakeTestTemplate();
   const int cheek = layout.IndexOf("cheek_middle_left");

@@ -1,0 +1,103 @@
+#include "facecap/track/lost_marker_groups.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "facecap/track/point_registration.h"
+#include "facecap/util/error.h"
+
+namespace facecap {
+
+void LostMarkerGroupOptions::Check() const {
+  const std::string where = "lost marker groups: ";
+  if (!(search_radius_mm > 0)) throw BadInput(where + "search_radius_mm", "must be > 0");
+  if (!(group_radius_mm >= 0)) throw BadInput(where + "group_radius_mm", "must be >= 0");
+  if (!(gate_mm > 0)) throw BadInput(where + "gate_mm", "must be > 0");
+  if (min_assigned < 2) {
+    throw BadInput(where + "min_assigned", "must be >= 2",
+                   "one marker alone cannot tell its own point from a neighbour's");
+  }
+}
+
+LostMarkerGroups AssignLostMarkersByGroup(std::span<const Eigen::Vector3d> predicted,
+                                          std::span<const Eigen::Vector3d> free_points,
+                                          std::span<const int> current,
+                                          const LostMarkerGroupOptions& options) {
+  options.Check();
+  const int markers = static_cast<int>(predicted.size());
+  const int points = static_cast<int>(free_points.size());
+  if (static_cast<int>(current.size()) != markers) {
+    throw BadInput(
+        "lost marker groups: current",
+        std::to_string(current.size()) + " entries for " + std::to_string(markers) + " markers",
+        "give one per marker (-1: none)");
+  }
+  LostMarkerGroups result;
+  result.decided.assign(markers, 0);
+  result.point_of_marker.assign(current.begin(), current.end());
+  std::vector<char> grouped(markers, 0), used(points, 0);
+  std::vector<Eigen::Vector3d> shifted(markers);
+  while (true) {
+    int best_count = 0;
+    double best_cost = std::numeric_limits<double>::infinity();
+    std::vector<char> best_group;
+    std::vector<int> best_points;
+    std::vector<std::vector<int>> rivals;  // Assignments as good as the best.
+    for (int anchor = 0; anchor < markers; ++anchor) {
+      if (grouped[anchor]) continue;
+      std::vector<char> group(markers, 0);
+      for (int m = 0; m < markers; ++m) {
+        group[m] =
+            !grouped[m] && (predicted[m] - predicted[anchor]).norm() <= options.group_radius_mm;
+      }
+      for (int p = 0; p < points; ++p) {
+        if (used[p]) continue;
+        const Eigen::Vector3d offset = free_points[p] - predicted[anchor];
+        if (offset.norm() > options.search_radius_mm) continue;
+        for (int m = 0; m < markers; ++m) shifted[m] = predicted[m] + offset;
+        const std::vector<int> assigned =
+            AssignToPredictions(shifted, free_points, options.gate_mm, group, used);
+        int count = 0;
+        double cost = 0;
+        for (int m = 0; m < markers; ++m) {
+          if (assigned[m] < 0) continue;
+          ++count;
+          cost += (shifted[m] - free_points[assigned[m]]).squaredNorm();
+        }
+        if (count < best_count) continue;
+        if (count > best_count) rivals.clear();
+        rivals.push_back(assigned);
+        if (count == best_count && !(cost < best_cost)) continue;
+        best_count = count;
+        best_cost = cost;
+        best_group = group;
+        best_points = assigned;
+      }
+    }
+    if (best_count < options.min_assigned) break;
+    // Whether `other` gives a marker of the group a point the best gives another of them.
+    const auto swaps = [&](std::span<const int> other) {
+      for (int m = 0; m < markers; ++m) {
+        for (int k = 0; k < markers; ++k) {
+          if (m == k || !best_group[m] || !best_group[k] || best_points[m] < 0) continue;
+          if (other[k] == best_points[m]) return true;
+        }
+      }
+      return false;
+    };
+    const bool ambiguous = std::any_of(rivals.begin(), rivals.end(), [&](const auto& rival) {
+      return rival != best_points && swaps(rival);
+    });
+    const bool decides = !ambiguous && swaps(current);
+    for (int m = 0; m < markers; ++m) {
+      if (!best_group[m]) continue;
+      grouped[m] = 1;
+      result.decided[m] = decides;
+      if (decides) result.point_of_marker[m] = best_points[m];
+      if (result.point_of_marker[m] >= 0) used[result.point_of_marker[m]] = 1;
+    }
+  }
+  return result;
+}
+
+}  // namespace facecap

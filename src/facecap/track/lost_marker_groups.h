@@ -1,0 +1,56 @@
+#pragma once
+
+// Re-acquisition of markers lost together (issue 8: identities never swap). A marker not seen in
+// the last labelled frame is predicted from its neighbours' motion since it was last seen
+// (tracker.h), and after a long loss that prediction can be off by more than the spacing of two
+// markers: a smile that faded while the mouth corner and the nasolabial fold beside it were
+// hidden leaves both predictions 7-8 mm out to the side, and the corner's gate then holds the
+// fold's point, while its own lies beyond it. But markers lost together are off by nearly the
+// same vector. So their points are sought as a group: the offset that brings the most of the
+// group's predictions onto free points decides, and a chance match of one marker to its
+// neighbour's point explains only that one.
+
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+namespace facecap {
+
+struct LostMarkerGroupOptions {
+  // An offset is tried for every free point within this distance of a lost marker's prediction
+  // (mm): the recovery's candidate radius (tracker.h, RecoveryOptions).
+  double search_radius_mm = 9.0;
+  // The markers shifted by one offset: those predicted within this distance of the marker the
+  // offset was taken from (mm); the face moves them alike.
+  double group_radius_mm = 20.0;
+  // A shifted prediction takes a point within this distance (mm).
+  double gate_mm = 2.0;
+  // An offset decides a group only when it assigns at least this many markers.
+  int min_assigned = 2;
+
+  void Check() const;  // Throws facecap::Error (kBadInput) naming the bad field.
+};
+
+struct LostMarkerGroups {
+  // Per lost marker: 1 when an offset decided it (its point below, or none), 0 when left as in
+  // `current`.
+  std::vector<char> decided;
+  // Per lost marker: the index of its point in the free points, or -1.
+  std::vector<int> point_of_marker;
+};
+
+// Groups in turn: over all offsets (a free point minus a remaining marker's prediction, within
+// search_radius_mm), the one whose gated one-to-one assignment of that marker's group assigns
+// the most markers (ties: the smaller total squared distance) is the group's, its points are used
+// up, and the search goes on with the markers left, until no offset assigns min_assigned. A
+// group's offset decides its markers only where it exposes a swap in `current` (per marker, the
+// index of its point in the free points, or -1): `current` gives one of them a point the offset
+// gives another. Otherwise, and where another offset assigns as many markers differently (a row
+// of markers shifted by one spacing lines up with its neighbours' points as well as with its
+// own), the markers stay as they were. Positions in any one frame (the face frame in the tracker).
+LostMarkerGroups AssignLostMarkersByGroup(std::span<const Eigen::Vector3d> predicted,
+                                          std::span<const Eigen::Vector3d> free_points,
+                                          std::span<const int> current,
+                                          const LostMarkerGroupOptions& options = {});
+
+}  // namespace facecap

@@ -1,0 +1,78 @@
+#include "facecap/track/lost_marker_groups.h"
+
+#include <gtest/gtest.h>
+
+#include "facecap/track/point_registration.h"
+#include "facecap/util/error.h"
+
+namespace facecap {
+namespace {
+
+// Stress take, seed 3, frame 66 (face frame, mm): the mouth corner and the nasolabial fold beside
+// it were hidden for 38 frames while a smile faded, and both are predicted 7-8 mm out to the side.
+const std::vector<Eigen::Vector3d> kPredicted = {{70.1, 61.9, 773.4},   // mouth corner
+                                                 {77.5, 61.9, 776.6}};  // nasolabial fold
+const Eigen::Vector3d kCornerPoint(62.5, 64.4, 770.3);
+const Eigen::Vector3d kFoldPoint(70.3, 64.7, 774.1);
+
+TEST(LostMarkerGroupsTest, MarkersLostTogetherTakeTheirOwnPointsNotTheirNeighbours) {
+  const std::vector<Eigen::Vector3d> points = {kFoldPoint, {40, 30, 760}, kCornerPoint};
+  // Each marker alone: the corner's gate holds the fold's point, and the fold finds nothing.
+  const std::vector<int> alone = AssignToPredictions(kPredicted, points, 4.0);
+  EXPECT_EQ(alone[0], 0);
+  EXPECT_EQ(alone[1], -1);
+  // Together: one offset puts both within 0.7 mm of their own points, and shows the swap.
+  const LostMarkerGroups groups = AssignLostMarkersByGroup(kPredicted, points, alone);
+  EXPECT_EQ(groups.decided, (std::vector<char>{1, 1}));
+  EXPECT_EQ(groups.point_of_marker, (std::vector<int>{2, 0}));
+  // Nothing to undo (both unmatched): left as they were, for the gates to find in later frames.
+  const LostMarkerGroups unmatched =
+      AssignLostMarkersByGroup(kPredicted, points, std::vector<int>{-1, -1});
+  EXPECT_EQ(unmatched.decided, (std::vector<char>{0, 0}));
+  EXPECT_EQ(unmatched.point_of_marker, (std::vector<int>{-1, -1}));
+}
+
+TEST(LostMarkerGroupsTest, OneMarkerAloneIsLeftAsItWas) {
+  const LostMarkerGroups groups = AssignLostMarkersByGroup(
+      std::span(kPredicted).first(1), std::vector{kCornerPoint}, std::vector<int>{-1});
+  EXPECT_EQ(groups.decided, (std::vector<char>{0}));
+  EXPECT_EQ(groups.point_of_marker, (std::vector<int>{-1}));
+}
+
+TEST(LostMarkerGroupsTest, GroupsFarApartHaveTheirOwnOffsets) {
+  // The mouth pair as above, and an eye pair 60 mm away, off by 5 mm the other way.
+  std::vector<Eigen::Vector3d> predicted = kPredicted;
+  predicted.push_back({30, 0, 760});
+  predicted.push_back({36, 1, 760});
+  const Eigen::Vector3d eye_offset(-1, 4.5, 2);
+  const std::vector<Eigen::Vector3d> points = {predicted[3] + eye_offset, kCornerPoint,
+                                               predicted[2] + eye_offset, kFoldPoint};
+  // The mouth pair swapped, the eye pair not.
+  const LostMarkerGroups groups =
+      AssignLostMarkersByGroup(predicted, points, std::vector<int>{3, -1, 2, 0});
+  EXPECT_EQ(groups.decided, (std::vector<char>{1, 1, 0, 0}));
+  EXPECT_EQ(groups.point_of_marker, (std::vector<int>{1, 3, 2, 0}));
+}
+
+TEST(LostMarkerGroupsTest, AGroupMarkerWithoutAPointIsDecidedMissing) {
+  // Three lost together, the third's point not seen: the offset of the two decides all three.
+  std::vector<Eigen::Vector3d> predicted = kPredicted;
+  predicted.push_back({74, 70, 775});
+  const LostMarkerGroups groups = AssignLostMarkersByGroup(
+      predicted, std::vector{kCornerPoint, kFoldPoint}, std::vector<int>{1, -1, 0});
+  EXPECT_EQ(groups.decided, (std::vector<char>{1, 1, 1}));
+  EXPECT_EQ(groups.point_of_marker, (std::vector<int>{0, 1, -1}));
+}
+
+TEST(LostMarkerGroupsTest, RejectsOptionsThatCannotTellNeighboursApart) {
+  LostMarkerGroupOptions options;
+  options.min_assigned = 1;
+  EXPECT_THROW(AssignLostMarkersByGroup(kPredicted, std::vector{kCornerPoint},
+                                        std::vector<int>{-1, -1}, options),
+               Error);
+  EXPECT_THROW(AssignLostMarkersByGroup(kPredicted, std::vector{kCornerPoint}, std::vector<int>{}),
+               Error);
+}
+
+}  // namespace
+}  // namespace facecap
