@@ -21,12 +21,14 @@ Eigen::Vector2d Camera::Undistort(const Eigen::Vector2d& distorted_normalized,
     return distorted_normalized;
   }
   // Newton's method with step halving so that a step never makes the residual worse (it can
-  // overshoot where the model bends strongly). The tolerance is far below a micro-pixel for any
-  // focal length facecap meets (1e-12 normalised: a nano-pixel at f = 1000 px). The 2x2 Newton
-  // system is solved by its explicit inverse: every detection of every frame is undistorted, and
-  // a pivoted LU costs several times more for the same answer.
+  // overshoot where the model bends strongly). The tolerance is a tenth of a micro-pixel at
+  // f = 1000 px (1e-10 normalised), and a micro-pixel up to f = 10000 px. A step shorter than it
+  // is taken without evaluating the model again: Newton's convergence is quadratic, so the point
+  // it reaches is off by the square of that, and the Jacobian returned (at the point before) by
+  // a relative 1e-10. The 2x2 Newton system is solved by its explicit inverse: every detection of
+  // every frame is undistorted, and a pivoted LU costs several times more for the same answer.
   constexpr int kMaxIterations = 100;
-  constexpr double kTolerance2 = 1e-12 * 1e-12;
+  constexpr double kTolerance2 = 1e-10 * 1e-10;
   // Start from the radial factor's first-order inverse, taken at the distorted radius: its error
   // is second order in the distortion, where the distorted point's is first order, which saves
   // one of the three or four Newton steps.
@@ -44,6 +46,10 @@ Eigen::Vector2d Camera::Undistort(const Eigen::Vector2d& distorted_normalized,
         Eigen::Vector2d(jacobian(1, 1) * residual.x() - jacobian(0, 1) * residual.y(),
                         jacobian(0, 0) * residual.y() - jacobian(1, 0) * residual.x()) /
         determinant;
+    if (step.squaredNorm() <= kTolerance2) {
+      estimate -= step;
+      break;
+    }
     double scale = 1.0;
     for (int halving = 0; halving < 30; ++halving, scale *= 0.5) {
       const Eigen::Vector2d candidate = estimate - scale * step;

@@ -1,5 +1,7 @@
 #include "facecap/camera/triangulation.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -115,49 +117,73 @@ std::optional<Eigen::Vector3d> RefineByGaussNewton(std::span<const Triangulation
   int view_count = 0;
   for (size_t k = 0; k < views.size(); ++k) view_count += IsUsed(views_used, k);
   if (view_count == 0) return std::nullopt;
-  Eigen::Vector3d point = initial_in_rig;
-  Eigen::Vector3d previous_point = point;
-  double previous_cost = std::numeric_limits<double>::infinity();
-  double cost = previous_cost;
-  // Each pass evaluates the cost at `point` and, while steps remain, linearises there; the last
-  // pass only evaluates. A step that does not lower the cost means the optimum is reached (or
-  // the model is too non-linear there): the better point is kept. A step shorter than the
-  // tolerance ends the solve without moving or evaluating again: that saves a third of the work
-  // of a typical solve (two linearised passes from the DLT start instead of three passes).
-  for (int iteration = 0;; ++iteration) {
-    const bool linearise = iteration < options.max_iterations;
-    Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
-    cost = 0;
-    bool in_front = true;
-    for (size_t k = 0; k < views.size() && in_front; ++k) {
+  // The Jacobians of the last linearisation, by view, and its normal equations.
+  std::array<Eigen::Matrix<double, 2, 3>, kMaxTriangulationViews> jacobians;
+  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+  // The cost at `at` and, with `linearise`, the Jacobians and normal equations there; nullopt
+  // when the point is behind a camera.
+  const auto evaluate = [&](const Eigen::Vector3d& at, bool linearise) -> std::optional<double> {
+    double sum = 0;
+    if (linearise) {
+      hessian.setZero();
+      gradient.setZero();
+    }
+    Eigen::Vector3d chord_gradient = Eigen::Vector3d::Zero();
+    for (size_t k = 0; k < views.size(); ++k) {
       if (!IsUsed(views_used, k)) continue;
       Eigen::Vector2d residual;
-      Eigen::Matrix<double, 2, 3> jacobian;
-      in_front = ResidualAndJacobian(views[k], point, &residual, linearise ? &jacobian : nullptr);
-      cost += residual.squaredNorm();
+      if (!ResidualAndJacobian(views[k], at, &residual, linearise ? &jacobians[k] : nullptr)) {
+        return std::nullopt;
+      }
+      sum += residual.squaredNorm();
       if (linearise) {
-        hessian.noalias() += jacobian.transpose() * jacobian;
-        gradient.noalias() += jacobian.transpose() * residual;
+        hessian.noalias() += jacobians[k].transpose() * jacobians[k];
+        gradient.noalias() += jacobians[k].transpose() * residual;
+      } else {
+        chord_gradient.noalias() += jacobians[k].transpose() * residual;
       }
     }
-    if (!in_front && iteration == 0) return std::nullopt;
-    if (!in_front || cost > previous_cost) {
-      point = previous_point;
-      cost = previous_cost;
-      break;
-    }
-    if (!linearise) break;
-    const std::optional<Eigen::Vector3d> step = SolveSymmetric3(hessian, -gradient);
-    if (!step || !step->allFinite()) break;
-    // Converged: the point whose cost was just evaluated is within the tolerance of the
-    // optimum, and its reported error is exact.
-    if (step->norm() < options.step_tolerance_mm) break;
-    previous_point = point;
-    previous_cost = cost;
-    point += *step;
+    if (!linearise) gradient = chord_gradient;
+    return sum;
+  };
+  Eigen::Vector3d point = initial_in_rig;
+  std::optional<double> cost = evaluate(point, true);
+  if (!cost) return std::nullopt;
+  // Each step solves the last linearisation's normal equations. After a step the cost is
+  // evaluated without linearising, and the same linearisation's step from the new point (the
+  // chord step, from the new residuals) is solved. It differs from the Gauss-Newton step there
+  // by the change of the Jacobians over the step, which is about (step / depth) J, times the
+  // residuals: |step| |r| / f in all. When both are under half the tolerance, the point is within
+  // the tolerance of the optimum and the solve ends without the Jacobians at the new point: on
+  // the paper's rig with 0.1 px noise the DLT start is at most 5e-3 mm off, and a typical solve
+  // linearises once. A step that does not lower the cost means the optimum is reached (or the
+  // model is too non-linear there): the better point is kept.
+  double smallest_focal_px = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < views.size(); ++k) {
+    if (!IsUsed(views_used, k)) continue;
+    smallest_focal_px = std::min({smallest_focal_px, views[k].camera->fx, views[k].camera->fy});
   }
-  *reprojection_rms_px = std::sqrt(cost / view_count);
+  const double half_tolerance = 0.5 * options.step_tolerance_mm;
+  bool linearised_here = true;
+  for (int steps = 0; steps < options.max_iterations; ++steps) {
+    if (!linearised_here) {
+      evaluate(point, true);
+      linearised_here = true;
+    }
+    const std::optional<Eigen::Vector3d> step = SolveSymmetric3(hessian, -gradient);
+    if (!step || !step->allFinite() || step->norm() < options.step_tolerance_mm) break;
+    const Eigen::Vector3d candidate = point + *step;
+    const std::optional<double> candidate_cost = evaluate(candidate, false);
+    if (!candidate_cost || *candidate_cost > *cost) break;
+    point = candidate;
+    cost = candidate_cost;
+    linearised_here = false;
+    if (step->norm() * std::sqrt(*cost) / smallest_focal_px >= half_tolerance) continue;
+    const std::optional<Eigen::Vector3d> chord = SolveSymmetric3(hessian, -gradient);
+    if (chord && chord->allFinite() && chord->norm() < half_tolerance) break;
+  }
+  *reprojection_rms_px = std::sqrt(*cost / view_count);
   return point;
 }
 

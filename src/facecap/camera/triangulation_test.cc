@@ -68,6 +68,13 @@ TEST(Triangulation, GaussNewtonLowersTheReprojectionErrorOfTheDltWithNoise) {
     EXPECT_LE(refined.reprojection_rms_px, linear_rms + 1e-12);
     EXPECT_NEAR(refined.reprojection_rms_px, ReprojectionRmsPx(views, 0xF, refined.point_in_rig),
                 1e-12);
+    // Within the step tolerance of the optimum that Gauss-Newton re-linearised to 1e-12 mm
+    // reaches, although the default solve mostly stops after one linearisation.
+    TriangulationOptions converged;
+    converged.step_tolerance_mm = 1e-12;
+    converged.max_iterations = 50;
+    EXPECT_LT((refined.point_in_rig - Triangulate(views, converged).point_in_rig).norm(),
+              TriangulationOptions().step_tolerance_mm);
     // A minimum: no small move along an axis lowers the error.
     for (int axis = 0; axis < 3; ++axis) {
       for (const double step : {-1e-3, 1e-3}) {
