@@ -469,45 +469,6 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
   }
   const Rigid3& rig_from_face = fit.q_from_p;
   const Rigid3 face_from_rig = rig_from_face.Inverse();
-  // Markers lost before the last labelled frame (rigid ones aside: the pose rests on them), among
-  // the points no other marker took: where the match gave one of them a lost neighbour's point,
-  // the group's common offset from its predictions gives them their own (lost_marker_groups.h).
-  {
-    std::vector<int> lost;
-    std::vector<char> claimed(points, 0);
-    for (int m = 0; m < markers; ++m) {
-      if (!history_.back().displacement_in_face[m] && layout_.markers[m].group != kRigidGroup) {
-        lost.push_back(m);
-      } else if (point_of_marker[m] >= 0) {
-        claimed[point_of_marker[m]] = 1;
-      }
-    }
-    std::vector<Eigen::Vector3d> predicted_in_face, free_in_face;
-    std::vector<int> free_points, free_index(points, -1), current;
-    for (int p = 0; p < points; ++p) {
-      if (claimed[p]) continue;
-      free_index[p] = static_cast<int>(free_points.size());
-      free_points.push_back(p);
-      free_in_face.push_back(face_from_rig * points_in_rig[p]);
-    }
-    for (const int m : lost) {
-      predicted_in_face.push_back(neutral_in_face_[m] + prediction.displacement_in_face[m]);
-      current.push_back(point_of_marker[m] >= 0 ? free_index[point_of_marker[m]] : -1);
-    }
-    const LostMarkerGroups groups =
-        AssignLostMarkersByGroup(predicted_in_face, free_in_face, current, options_.lost_groups);
-    for (size_t k = 0; k < lost.size(); ++k) {
-      if (!groups.decided[k]) continue;
-      const int m = lost[k];
-      if (point_of_marker[m] >= 0) taken[point_of_marker[m]] = 0;
-      point_of_marker[m] = -1;
-    }
-    for (size_t k = 0; k < lost.size(); ++k) {
-      if (!groups.decided[k] || groups.point_of_marker[k] < 0) continue;
-      point_of_marker[lost[k]] = free_points[groups.point_of_marker[k]];
-      taken[point_of_marker[lost[k]]] = 1;
-    }
-  }
   std::vector<TrackedMarkerState> states(markers, TrackedMarkerState::kMissing);
   for (int m = 0; m < markers; ++m) {
     if (point_of_marker[m] >= 0) states[m] = TrackedMarkerState::kMeasured;
@@ -669,6 +630,53 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
         }
         result.mouth_recovered = true;
       }
+    }
+  }
+
+  // Markers lost before the last labelled frame (rigid ones aside: the pose rests on them; lids
+  // on a single view's ray aside: they have no point), among the points no other marker took:
+  // where the match or the recovery gave one of them a lost neighbour's point, the group's common
+  // offset from its predictions gives them their own (lost_marker_groups.h).
+  {
+    std::vector<int> lost;
+    std::vector<char> claimed(points, 0);
+    for (int m = 0; m < markers; ++m) {
+      if (!history_.back().displacement_in_face[m] && layout_.markers[m].group != kRigidGroup &&
+          !on_single_view_ray[m]) {
+        lost.push_back(m);
+      } else if (point_of_marker[m] >= 0) {
+        claimed[point_of_marker[m]] = 1;
+      }
+    }
+    std::vector<Eigen::Vector3d> predicted_in_face, free_in_face;
+    std::vector<int> free_points, free_index(points, -1), current;
+    for (int p = 0; p < points; ++p) {
+      if (claimed[p]) continue;
+      free_index[p] = static_cast<int>(free_points.size());
+      free_points.push_back(p);
+      free_in_face.push_back(face_from_rig * points_in_rig[p]);
+    }
+    for (const int m : lost) {
+      predicted_in_face.push_back(neutral_in_face_[m] + prediction.displacement_in_face[m]);
+      current.push_back(point_of_marker[m] >= 0 ? free_index[point_of_marker[m]] : -1);
+    }
+    const LostMarkerGroups groups =
+        AssignLostMarkersByGroup(predicted_in_face, free_in_face, current, options_.lost_groups);
+    // Decided markers whose point changes are measured by the group's offset (or missing);
+    // first every changed one lets its point go, then takes its new one.
+    std::vector<int> changed;
+    for (size_t k = 0; k < lost.size(); ++k) {
+      const int m = lost[k];
+      const int point =
+          groups.point_of_marker[k] >= 0 ? free_points[groups.point_of_marker[k]] : -1;
+      if (!groups.decided[k] || point == point_of_marker[m]) continue;
+      if (point_of_marker[m] >= 0) taken[point_of_marker[m]] = 0;
+      point_of_marker[m] = point;
+      states[m] = point >= 0 ? TrackedMarkerState::kMeasured : TrackedMarkerState::kMissing;
+      changed.push_back(m);
+    }
+    for (const int m : changed) {
+      if (point_of_marker[m] >= 0) taken[point_of_marker[m]] = 1;
     }
   }
 

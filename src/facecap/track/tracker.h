@@ -21,12 +21,12 @@
 //  otherwise the frame is discarded and tracking goes on from the last good state.
 // A case is accepted only when its match count reaches the threshold and Horn's method fits its
 // matched rigid markers; markers it left unmatched are matched again under the pose Horn's
-// method gives those rigid markers. Markers lost before the last labelled frame that the match
-// gave a lost neighbour's point take their points again as a group (lost_marker_groups.h). Then
-// missing eye and mouth markers are recovered from unmatched points (NOTES.md 4.3,
-// geometry/feature_polygon_search.h), the head pose is re-estimated by Horn's method from all
-// matched rigid markers, and the displacements follow as position in the face frame minus the
-// neutral position. The paper also drops a frame whose lost markers cannot all be
+// method gives those rigid markers. Then missing eye and mouth markers are recovered from
+// unmatched points (NOTES.md 4.3, geometry/feature_polygon_search.h), the head pose is
+// re-estimated by Horn's method from all matched rigid markers, markers lost before the last
+// labelled frame that the match or the recovery gave a lost neighbour's point take their points
+// again as a group (lost_marker_groups.h), and the displacements follow as position in the face
+// frame minus the neutral position. The paper also drops a frame whose lost markers cannot all be
 // recovered; here such markers are reported missing and the rest of the frame is kept, since an
 // occluded marker would otherwise cost every frame it is hidden in.
 //
