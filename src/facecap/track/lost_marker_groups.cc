@@ -88,7 +88,17 @@ LostMarkerGroups AssignLostMarkersByGroup(std::span<const Eigen::Vector3d> predi
     const bool ambiguous = std::any_of(rivals.begin(), rivals.end(), [&](const auto& rival) {
       return rival != best_points && swaps(rival);
     });
-    const bool decides = !ambiguous && swaps(current);
+    // A point another lost marker holds, outside the group and not moved by a decision yet.
+    const auto held_outside = [&] {
+      for (int m = 0; m < markers; ++m) {
+        if (!best_group[m] || best_points[m] < 0) continue;
+        for (int k = 0; k < markers; ++k) {
+          if (!best_group[k] && !result.decided[k] && current[k] == best_points[m]) return true;
+        }
+      }
+      return false;
+    };
+    const bool decides = !ambiguous && swaps(current) && !held_outside();
     for (int m = 0; m < markers; ++m) {
       if (!best_group[m]) continue;
       grouped[m] = 1;

@@ -64,6 +64,18 @@ TEST(LostMarkerGroupsTest, AGroupMarkerWithoutAPointIsDecidedMissing) {
   EXPECT_EQ(groups.point_of_marker, (std::vector<int>{0, 1, -1}));
 }
 
+TEST(LostMarkerGroupsTest, APointHeldOutsideTheGroupIsNotTaken) {
+  // A third lost marker, 40 mm away and so outside the pair's group, holds the corner's point:
+  // the pair is left as it was rather than given a point twice.
+  std::vector<Eigen::Vector3d> predicted = kPredicted;
+  predicted.push_back({30, 0, 760});
+  const std::vector<Eigen::Vector3d> points = {kFoldPoint, kCornerPoint};
+  const LostMarkerGroups groups =
+      AssignLostMarkersByGroup(predicted, points, std::vector<int>{0, -1, 1});
+  EXPECT_EQ(groups.decided, (std::vector<char>{0, 0, 0}));
+  EXPECT_EQ(groups.point_of_marker, (std::vector<int>{0, -1, 1}));
+}
+
 TEST(LostMarkerGroupsTest, RejectsOptionsThatCannotTellNeighboursApart) {
   LostMarkerGroupOptions options;
   options.min_assigned = 1;

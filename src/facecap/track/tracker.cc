@@ -350,14 +350,14 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     for (const int m : rigid_) {
       rigid_in_face.push_back(neutral_in_face_[m] + prediction.displacement_in_face[m]);
     }
-    const CongruentTriangleMatch triangle =
-        FindLargestCongruentTriangle(rigid_in_face, points_in_rig, options_.triangle);
-    if (triangle.found()) {
-      outcome = match_under(triangle.current_from_reference);
-    } else {
-      outcome = CaseOutcome{};
-      outcome.message = "no congruent triangle: " + triangle.message;
-    }
+    const auto match_under_triangle = [&](const CongruentTriangleMatch& triangle) {
+      if (triangle.found()) return match_under(triangle.current_from_reference);
+      CaseOutcome none;
+      none.message = "no congruent triangle: " + triangle.message;
+      return none;
+    };
+    outcome = match_under_triangle(
+        FindLargestCongruentTriangle(rigid_in_face, points_in_rig, options_.triangle));
     // Then NOTES.md 4.2's own reference set: every marker labelled in the last labelled frame,
     // where it is predicted now. A turned head or hair leaves too few rigid markers in view for a
     // triangle with support, or their few triangles congruent by chance with wrong points; the
@@ -373,15 +373,9 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       CongruentTriangleOptions whole_face = options_.triangle;
       whole_face.min_support = std::max(whole_face.min_support, result.match_threshold);
       whole_face.max_reference_points = std::max(whole_face.max_reference_points, markers);
-      const CongruentTriangleMatch face_triangle =
-          FindLargestCongruentTriangle(labelled_in_face, points_in_rig, whole_face);
       const std::string rigid_message = outcome.message;
-      if (face_triangle.found()) {
-        outcome = match_under(face_triangle.current_from_reference);
-      } else {
-        outcome = CaseOutcome{};
-        outcome.message = "no congruent triangle: " + face_triangle.message;
-      }
+      outcome = match_under_triangle(
+          FindLargestCongruentTriangle(labelled_in_face, points_in_rig, whole_face));
       if (!outcome.ok) {
         outcome.message =
             "rigid markers: " + rigid_message + "; all labelled markers: " + outcome.message;
@@ -662,21 +656,15 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     }
     const LostMarkerGroups groups =
         AssignLostMarkersByGroup(predicted_in_face, free_in_face, current, options_.lost_groups);
-    // Decided markers whose point changes are measured by the group's offset (or missing);
-    // first every changed one lets its point go, then takes its new one.
-    std::vector<int> changed;
+    // A marker the group moves is measured by the group's offset, or missing.
     for (size_t k = 0; k < lost.size(); ++k) {
+      if (!groups.decided[k]) continue;
       const int m = lost[k];
       const int point =
           groups.point_of_marker[k] >= 0 ? free_points[groups.point_of_marker[k]] : -1;
-      if (!groups.decided[k] || point == point_of_marker[m]) continue;
-      if (point_of_marker[m] >= 0) taken[point_of_marker[m]] = 0;
+      if (point == point_of_marker[m]) continue;
       point_of_marker[m] = point;
       states[m] = point >= 0 ? TrackedMarkerState::kMeasured : TrackedMarkerState::kMissing;
-      changed.push_back(m);
-    }
-    for (const int m : changed) {
-      if (point_of_marker[m] >= 0) taken[point_of_marker[m]] = 1;
     }
   }
 
