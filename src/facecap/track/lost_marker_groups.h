@@ -45,9 +45,10 @@ struct LostMarkerGroups {
 // up, and the search goes on with the markers left, until no offset assigns min_assigned. A
 // group's offset decides its markers only where it exposes a swap in `current` (per marker, the
 // index of its point in the free points, or -1): `current` gives one of them a point the offset
-// gives another. Otherwise, and where another offset assigns as many markers differently (a row
-// of markers shifted by one spacing lines up with its neighbours' points as well as with its
-// own), the markers stay as they were. Positions in any one frame (the face frame in the tracker).
+// gives another. Otherwise, where another offset assigns as many markers differently (a row of
+// markers shifted by one spacing lines up with its neighbours' points as well as with its own),
+// and where the offset would give a point that a lost marker outside the group holds, the markers
+// stay as they were. Positions in any one frame (the face frame in the tracker).
 LostMarkerGroups AssignLostMarkersByGroup(std::span<const Eigen::Vector3d> predicted,
                                           std::span<const Eigen::Vector3d> free_points,
                                           std::span<const int> current,
