@@ -125,11 +125,8 @@ std::optional<Eigen::Vector3d> RefineByGaussNewton(std::span<const Triangulation
   // when the point is behind a camera.
   const auto evaluate = [&](const Eigen::Vector3d& at, bool linearise) -> std::optional<double> {
     double sum = 0;
-    if (linearise) {
-      hessian.setZero();
-      gradient.setZero();
-    }
-    Eigen::Vector3d chord_gradient = Eigen::Vector3d::Zero();
+    if (linearise) hessian.setZero();
+    gradient.setZero();  // Without linearising: the chord gradient, the last Jacobians' J^T r.
     for (size_t k = 0; k < views.size(); ++k) {
       if (!IsUsed(views_used, k)) continue;
       Eigen::Vector2d residual;
@@ -137,14 +134,9 @@ std::optional<Eigen::Vector3d> RefineByGaussNewton(std::span<const Triangulation
         return std::nullopt;
       }
       sum += residual.squaredNorm();
-      if (linearise) {
-        hessian.noalias() += jacobians[k].transpose() * jacobians[k];
-        gradient.noalias() += jacobians[k].transpose() * residual;
-      } else {
-        chord_gradient.noalias() += jacobians[k].transpose() * residual;
-      }
+      if (linearise) hessian.noalias() += jacobians[k].transpose() * jacobians[k];
+      gradient.noalias() += jacobians[k].transpose() * residual;
     }
-    if (!linearise) gradient = chord_gradient;
     return sum;
   };
   Eigen::Vector3d point = initial_in_rig;

@@ -75,30 +75,29 @@ LostMarkerGroups AssignLostMarkersByGroup(std::span<const Eigen::Vector3d> predi
       }
     }
     if (best_count < options.min_assigned) break;
-    // Whether `other` gives a marker of the group a point the best gives another of them.
-    const auto swaps = [&](std::span<const int> other) {
+    // Whether `other` gives a marker k that `counts(k)` a point the best gives another marker of
+    // the group.
+    const auto gives_a_best_point = [&](std::span<const int> other, auto counts) {
       for (int m = 0; m < markers; ++m) {
+        if (!best_group[m] || best_points[m] < 0) continue;
         for (int k = 0; k < markers; ++k) {
-          if (m == k || !best_group[m] || !best_group[k] || best_points[m] < 0) continue;
-          if (other[k] == best_points[m]) return true;
+          if (k != m && counts(k) && other[k] == best_points[m]) return true;
         }
       }
       return false;
+    };
+    const auto in_group = [&](int k) { return best_group[k] != 0; };
+    // A swap within the group.
+    const auto swaps = [&](std::span<const int> other) {
+      return gives_a_best_point(other, in_group);
     };
     const bool ambiguous = std::any_of(rivals.begin(), rivals.end(), [&](const auto& rival) {
       return rival != best_points && swaps(rival);
     });
     // A point another lost marker holds, outside the group and not moved by a decision yet.
-    const auto held_outside = [&] {
-      for (int m = 0; m < markers; ++m) {
-        if (!best_group[m] || best_points[m] < 0) continue;
-        for (int k = 0; k < markers; ++k) {
-          if (!best_group[k] && !result.decided[k] && current[k] == best_points[m]) return true;
-        }
-      }
-      return false;
-    };
-    const bool decides = !ambiguous && swaps(current) && !held_outside();
+    const bool held_outside =
+        gives_a_best_point(current, [&](int k) { return !best_group[k] && !result.decided[k]; });
+    const bool decides = !ambiguous && swaps(current) && !held_outside;
     for (int m = 0; m < markers; ++m) {
       if (!best_group[m]) continue;
       grouped[m] = 1;

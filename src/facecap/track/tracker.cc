@@ -651,7 +651,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       free_in_face.push_back(face_from_rig * points_in_rig[p]);
     }
     for (const int m : lost) {
-      predicted_in_face.push_back(neutral_in_face_[m] + prediction.displacement_in_face[m]);
+      predicted_in_face.push_back(expected_in_face(m));
       current.push_back(point_of_marker[m] >= 0 ? free_index[point_of_marker[m]] : -1);
     }
     const LostMarkerGroups groups =
