@@ -83,6 +83,7 @@ FaceDeformer::Part FaceDeformer::MakePart(const FaceModel& model, std::vector<in
 }
 
 FaceDeformer::FaceDeformer(const FaceModel& model) : model_(model) {
+  for (const LinearMuscle& muscle : model.muscles.muscles) muscle_fields_.emplace_back(muscle);
   std::vector<int> all(model.neutral_mesh.vertices.size());
   for (size_t v = 0; v < all.size(); ++v) all[v] = static_cast<int>(v);
   mesh_ = MakePart(model, std::move(all));
@@ -137,8 +138,8 @@ std::vector<Eigen::Vector3d> FaceDeformer::DeformPart(const Part& part,
   for (int j = 0; j < muscle_count; ++j) {
     const double c = contractions[j];
     if (c == 0.0) continue;
-    const LinearMuscle& muscle = model_.muscles.muscles[j];
-    for (int k : part.reach[j]) vertices[k] += c * WatersDisplacement(muscle, vertices[k]);
+    const WatersField& field = muscle_fields_[j];
+    for (int k : part.reach[j]) vertices[k] += c * field.Displacement(vertices[k]);
   }
   for (size_t t = 0; t < part.turns.size(); ++t) {
     const double c = contractions[muscle_count + static_cast<int>(t)];

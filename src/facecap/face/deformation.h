@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "facecap/face/face_model.h"
+#include "facecap/face/muscle_rig.h"
 
 namespace facecap {
 
@@ -78,6 +79,7 @@ class FaceDeformer {
                                           DeformMode mode) const;
 
   const FaceModel& model_;
+  std::vector<WatersField> muscle_fields_;  // Per linear muscle, in rig order.
   Part mesh_;
   Part marker_triangles_;
   // Per marker: its triangle's corners as indices into marker_triangles_.vertices.

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <random>
 
@@ -125,6 +126,48 @@ TEST_F(DefaultFace, AVertexOutsideAMuscleZoneDoesNotMove) {
       EXPECT_GT(inside_moved, 10) << m.name;
     }
   }
+}
+
+// Waters' displacement written out as the header states it, for every point.
+Eigen::Vector3d WatersReference(const LinearMuscle& m, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d to_point = p - m.attachment_mm;
+  const double distance = to_point.norm();
+  if (distance <= 0.0 || distance > m.falloff_end_mm) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d fibre = (m.insertion_mm - m.attachment_mm).normalized();
+  const double mu = std::acos(std::clamp(to_point.dot(fibre) / distance, -1.0, 1.0));
+  if (mu >= m.zone_angle_rad) return Eigen::Vector3d::Zero();
+  const double rs = m.falloff_start_mm, rf = m.falloff_end_mm;
+  const double radial = distance < rs ? std::cos((1.0 - distance / rs) * M_PI_2)
+                                      : std::cos((distance - rs) / (rf - rs) * M_PI_2);
+  return -m.strength_mm * std::cos(mu / m.zone_angle_rad * M_PI_2) * radial / distance * to_point;
+}
+
+TEST_F(DefaultFace, WatersFieldTurnsAwayOnlyPointsOutsideTheZone) {
+  // Points on the zone's edges, within rounding of them, and anywhere around: the field's early
+  // answers (squared distance, cosine) must agree with the formula to the bit.
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int on_edge_inside = 0;
+  for (const LinearMuscle& m : model_->muscles.muscles) {
+    const WatersField field(m);
+    const Eigen::Vector3d fibre = (m.insertion_mm - m.attachment_mm).normalized();
+    const Eigen::Vector3d across = fibre.unitOrthogonal();
+    for (int i = 0; i < 4000; ++i) {
+      const double nudge = 1e-13 * std::ldexp(1.0, i % 20) * (i % 2 == 0 ? 1.0 : -1.0);
+      const double angle =
+          i % 3 == 0 ? m.zone_angle_rad + nudge : m.zone_angle_rad * std::abs(unit(rng));
+      const double distance =
+          i % 3 == 1 ? m.falloff_end_mm + nudge : m.falloff_end_mm * (1.2 * std::abs(unit(rng)));
+      const Eigen::Vector3d direction = Eigen::AngleAxisd(unit(rng) * M_PI, fibre) *
+                                        (std::cos(angle) * fibre + std::sin(angle) * across);
+      const Eigen::Vector3d p = m.attachment_mm + distance * direction;
+      const Eigen::Vector3d expected = WatersReference(m, p);
+      ASSERT_EQ(field.Displacement(p), expected) << m.name << " point " << i;
+      ASSERT_EQ(WatersDisplacement(m, p), expected) << m.name << " point " << i;
+      if (i % 3 != 2 && expected != Eigen::Vector3d::Zero()) ++on_edge_inside;
+    }
+  }
+  EXPECT_GT(on_edge_inside, 1000) << "the edges were not reached from inside";
 }
 
 TEST_F(DefaultFace, HappinessMovesTheMouthCornersUpAndOut) {

@@ -22,19 +22,37 @@ double LidMarginAngle(double peak_angle, double half_width, double x_in_eye) {
 }
 
 Eigen::Vector3d WatersDisplacement(const LinearMuscle& muscle, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d to_point = p - muscle.attachment_mm;
-  const double distance = to_point.norm();
-  if (distance <= 0.0 || distance > muscle.falloff_end_mm) return Eigen::Vector3d::Zero();
-  const Eigen::Vector3d fibre = (muscle.insertion_mm - muscle.attachment_mm).normalized();
-  const double cos_mu = std::clamp(to_point.dot(fibre) / distance, -1.0, 1.0);
+  return WatersField(muscle).Displacement(p);
+}
+
+WatersField::WatersField(const LinearMuscle& muscle)
+    : attachment_mm_(muscle.attachment_mm),
+      fibre_((muscle.insertion_mm - muscle.attachment_mm).normalized()),
+      // acos is monotone: cos_mu below cos(zone) by more than its rounding has mu > zone.
+      // sqrt is monotone: a squared distance above Rf^2 by more than its rounding has D > Rf.
+      outside_distance2_(muscle.falloff_end_mm * muscle.falloff_end_mm * (1.0 + 1e-9)),
+      cos_zone_outside_(std::cos(muscle.zone_angle_rad) - 1e-9),
+      zone_angle_rad_(muscle.zone_angle_rad),
+      falloff_start_mm_(muscle.falloff_start_mm),
+      falloff_end_mm_(muscle.falloff_end_mm),
+      strength_mm_(muscle.strength_mm) {}
+
+Eigen::Vector3d WatersField::Displacement(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d to_point = p - attachment_mm_;
+  const double distance2 = to_point.squaredNorm();
+  if (distance2 > outside_distance2_) return Eigen::Vector3d::Zero();
+  const double distance = std::sqrt(distance2);
+  if (distance <= 0.0 || distance > falloff_end_mm_) return Eigen::Vector3d::Zero();
+  const double cos_mu = std::clamp(to_point.dot(fibre_) / distance, -1.0, 1.0);
+  if (cos_mu < cos_zone_outside_) return Eigen::Vector3d::Zero();
   const double mu = std::acos(cos_mu);
-  if (mu >= muscle.zone_angle_rad) return Eigen::Vector3d::Zero();
-  const double angular = std::cos(mu / muscle.zone_angle_rad * M_PI_2);
-  const double rs = muscle.falloff_start_mm;
-  const double rf = muscle.falloff_end_mm;
+  if (mu >= zone_angle_rad_) return Eigen::Vector3d::Zero();
+  const double angular = std::cos(mu / zone_angle_rad_ * M_PI_2);
+  const double rs = falloff_start_mm_;
+  const double rf = falloff_end_mm_;
   const double radial = distance < rs ? std::cos((1.0 - distance / rs) * M_PI_2)
                                       : std::cos((distance - rs) / (rf - rs) * M_PI_2);
-  return -muscle.strength_mm * angular * radial / distance * to_point;
+  return -strength_mm_ * angular * radial / distance * to_point;
 }
 
 double JawWeight(const Jaw& jaw, const Eigen::Vector3d& p) {

@@ -31,6 +31,31 @@ struct LinearMuscle {
 // Displacement of skin point p at unit contraction (linear in the contraction by construction).
 Eigen::Vector3d WatersDisplacement(const LinearMuscle& muscle, const Eigen::Vector3d& p);
 
+// WatersDisplacement of one muscle at many points, with the work that depends on the muscle
+// alone done once. Most points a sequential deformation asks about lie outside the zone (on the
+// default face 4 in 10 beyond Rf, and 4 in 5 of the rest outside its angle), and are turned
+// away by the squared distance and the cosine of the angle, before the square root and the arc
+// cosine are taken. Gives WatersDisplacement's values to the
+// bit. Keeps a copy of the muscle's parameters.
+class WatersField {
+ public:
+  explicit WatersField(const LinearMuscle& muscle);
+
+  Eigen::Vector3d Displacement(const Eigen::Vector3d& p) const;
+
+ private:
+  Eigen::Vector3d attachment_mm_;
+  Eigen::Vector3d fibre_;     // Unit, attachment -> insertion.
+  double outside_distance2_;  // Above this squared distance a point is beyond Rf for certain.
+  // Below this cosine of mu a point is outside the zone for certain; above it the arc cosine
+  // decides, as in WatersDisplacement.
+  double cos_zone_outside_;
+  double zone_angle_rad_;
+  double falloff_start_mm_;
+  double falloff_end_mm_;
+  double strength_mm_;
+};
+
 // Mouth opening: a rotation by c * max_angle_rad about the hinge axis, blended per point by
 // weight w(p) in [0, 1]: 1 below the lip line on the lower face, 0 above it, changing within
 // +-inner_blend_mm of the lip line between the lips and widening to +-outer_blend_mm beyond the
