@@ -72,8 +72,9 @@ void BM_ActiveSetBoundedLeastSquaresWarm(benchmark::State& state) {
   size_t frame = 0;
   long iterations = 0;
   for (auto _ : state) {
-    const facecap::BoundedLeastSquaresSummary summary = solver.Solve(
-        frames[frame++ % frames.size()], {}, std::span<const double>(previous.data(), 19));
+    const facecap::BoundedLeastSquaresSummary summary =
+        solver.Solve(frames[frame++ % frames.size()], std::span<const double>(),
+                     std::span<const double>(previous.data(), 19));
     iterations += summary.iterations;
     previous = summary.solution;
     benchmark::DoNotOptimize(previous.data());

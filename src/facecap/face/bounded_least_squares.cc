@@ -64,73 +64,83 @@ BoundedLeastSquares::BoundedLeastSquares(Eigen::MatrixXd design, Eigen::VectorXd
   }
 }
 
+BoundedLeastSquaresWeights BoundedLeastSquares::Weigh(std::span<const double> row_weights) const {
+  const int m = rows();
+  const std::string where = "BoundedLeastSquares::Weigh";
+  if (!row_weights.empty() && static_cast<int>(row_weights.size()) != m) {
+    throw BadInput(where, "row weights have " + std::to_string(row_weights.size()) +
+                              " entries for " + std::to_string(m) + " rows");
+  }
+  BoundedLeastSquaresWeights weighted;
+  weighted.row_weights = Eigen::VectorXd::Ones(m);
+  for (int r = 0; r < static_cast<int>(row_weights.size()); ++r) {
+    if (!std::isfinite(row_weights[r]) || row_weights[r] < 0.0) {
+      throw BadInput(where + ": row weight " + std::to_string(r), "must be finite and >= 0");
+    }
+    weighted.row_weights(r) = row_weights[r];
+  }
+  const Eigen::VectorXd& weights = weighted.row_weights;
+  const int changed = static_cast<int>((weights.array() != 1.0).count());
+  if (changed == 0) return weighted;
+  weighted.unit = false;
+  // A few down-weighted rows (missing markers) are cheaper as rank-one corrections of the
+  // precomputed A^T A than as a product.
+  if (4 * changed < m) {
+    weighted.normal = normal_;
+    for (int r = 0; r < m; ++r) {
+      if (weights(r) == 1.0) continue;
+      weighted.normal.noalias() -= (1.0 - weights(r)) * design_.row(r).transpose() * design_.row(r);
+    }
+  } else {
+    weighted.normal = design_.transpose() * weights.asDiagonal() * design_;
+  }
+  // Down-weighted rows can take away column rank; the minimiser is then not unique (the box
+  // still bounds it), and the unknowns it leaves free are not determined by the data.
+  weighted.factor.compute(weighted.normal);
+  weighted.full_rank = weighted.factor.info() == Eigen::Success &&
+                       weighted.factor.rcond() >= kMinReciprocalCondition;
+  return weighted;
+}
+
 BoundedLeastSquaresSummary BoundedLeastSquares::Solve(const Eigen::VectorXd& target,
                                                       std::span<const double> row_weights,
+                                                      std::span<const double> warm_start) const {
+  return Solve(target, Weigh(row_weights), warm_start);
+}
+
+BoundedLeastSquaresSummary BoundedLeastSquares::Solve(const Eigen::VectorXd& target,
+                                                      const BoundedLeastSquaresWeights& weighted,
                                                       std::span<const double> warm_start) const {
   const int n = cols();
   const int m = rows();
   const std::string where = "BoundedLeastSquares::Solve";
-  if (target.size() != m) {
-    throw BadInput(where, "the target has " + std::to_string(target.size()) + " entries for " +
+  if (target.size() != m || weighted.row_weights.size() != m) {
+    throw BadInput(where, "the target has " + std::to_string(target.size()) + " entries and the " +
+                              "weights " + std::to_string(weighted.row_weights.size()) + " for " +
                               std::to_string(m) + " rows");
-  }
-  if (!row_weights.empty() && static_cast<int>(row_weights.size()) != m) {
-    throw BadInput(where, "row weights have " + std::to_string(row_weights.size()) +
-                              " entries for " + std::to_string(m) + " rows");
   }
   if (!warm_start.empty() && static_cast<int>(warm_start.size()) != n) {
     throw BadInput(where, "the warm start has " + std::to_string(warm_start.size()) +
                               " entries for " + std::to_string(n) + " unknowns");
   }
 
-  // Normal equations H x = c of the weighted problem. A few down-weighted rows (missing
-  // markers) are cheaper as rank-one corrections of the precomputed A^T A than as a product.
-  Eigen::VectorXd weights = Eigen::VectorXd::Ones(m);
-  for (int r = 0; r < static_cast<int>(row_weights.size()); ++r) {
-    if (!std::isfinite(row_weights[r]) || row_weights[r] < 0.0) {
-      throw BadInput(where + ": row weight " + std::to_string(r), "must be finite and >= 0");
-    }
-    weights(r) = row_weights[r];
-  }
+  // Normal equations H x = c of the weighted problem.
+  const Eigen::VectorXd& weights = weighted.row_weights;
   const Eigen::VectorXd c = design_.transpose() * weights.cwiseProduct(target);
-  Eigen::MatrixXd weighted_normal;
-  const Eigen::MatrixXd* normal = &normal_;
-  if (!row_weights.empty()) {
-    const int changed = static_cast<int>((weights.array() != 1.0).count());
-    if (4 * changed < m) {
-      weighted_normal = normal_;
-      for (int r = 0; r < m; ++r) {
-        if (weights(r) == 1.0) continue;
-        weighted_normal.noalias() -=
-            (1.0 - weights(r)) * design_.row(r).transpose() * design_.row(r);
-      }
-    } else {
-      weighted_normal = design_.transpose() * weights.asDiagonal() * design_;
-    }
-    normal = &weighted_normal;
-  }
-  const Eigen::MatrixXd& h = *normal;
+  const Eigen::MatrixXd& h = weighted.unit ? normal_ : weighted.normal;
+  const Eigen::LLT<Eigen::MatrixXd>& h_factor = weighted.unit ? normal_factor_ : weighted.factor;
 
   BoundedLeastSquaresSummary summary;
-  // Down-weighted rows can take away column rank; the minimiser is then not unique (the box
-  // still bounds it), and the unknowns it leaves free are not determined by the data.
-  Eigen::LLT<Eigen::MatrixXd> weighted_factor;
-  if (normal != &normal_) {
-    weighted_factor.compute(h);
-    if (weighted_factor.info() != Eigen::Success ||
-        weighted_factor.rcond() < kMinReciprocalCondition) {
-      summary.status = BoundedLeastSquaresStatus::kRankDeficient;
-      summary.message = "the rows left do not determine every unknown";
-      summary.solution = Eigen::VectorXd::Zero(n).cwiseMax(lower_).cwiseMin(upper_);
-      return summary;
-    }
+  if (!weighted.full_rank) {
+    summary.status = BoundedLeastSquaresStatus::kRankDeficient;
+    summary.message = "the rows left do not determine every unknown";
+    summary.solution = Eigen::VectorXd::Zero(n).cwiseMax(lower_).cwiseMin(upper_);
+    return summary;
   }
   // Without a warm start, the unconstrained optimum clamped to the box: its clamped components
   // are usually the final active set, which saves most of the steps from the origin.
   Eigen::VectorXd start;
-  if (warm_start.empty()) {
-    start = normal == &normal_ ? normal_factor_.solve(c) : weighted_factor.solve(c);
-  }
+  if (warm_start.empty()) start = h_factor.solve(c);
   Eigen::VectorXd x(n);
   std::vector<Bound> state(n);
   for (int i = 0; i < n; ++i) {
@@ -169,8 +179,10 @@ BoundedLeastSquaresSummary BoundedLeastSquares::Solve(const Eigen::VectorXd& tar
         rhs_free(a) = value;
         for (int b = 0; b <= a; ++b) h_free(a, b) = h(free[a], free[b]);
       }
+      // A principal submatrix of H is no worse conditioned than H (Cauchy interlacing), which
+      // passed kMinReciprocalCondition: only a failed factorisation (rounding) is left to catch.
       factor.compute(h_free.topLeftCorner(k, k));
-      if (factor.info() != Eigen::Success || factor.rcond() < kMinReciprocalCondition) {
+      if (factor.info() != Eigen::Success) {
         summary.status = BoundedLeastSquaresStatus::kRankDeficient;
         summary.message = "the weighted design matrix lost column rank over the free unknowns";
         done = true;

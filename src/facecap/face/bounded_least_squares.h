@@ -46,6 +46,17 @@ struct BoundedLeastSquaresSummary {
   bool ok() const { return status == BoundedLeastSquaresStatus::kSolved; }
 };
 
+// The normal equations of one choice of row weights, H = A^T W A, and H's Cholesky factor: all
+// of a solve that does not depend on the target. Solves of several targets under the same
+// weights (the steps of a chord iteration) share one. Made by BoundedLeastSquares::Weigh.
+struct BoundedLeastSquaresWeights {
+  Eigen::VectorXd row_weights;         // W's diagonal.
+  bool unit = true;                    // W = I: H is the solver's own A^T A, factorised once.
+  Eigen::MatrixXd normal;              // H, when not `unit`.
+  Eigen::LLT<Eigen::MatrixXd> factor;  // Of `normal`, when not `unit`.
+  bool full_rank = true;               // H is positive definite to kMinReciprocalCondition.
+};
+
 class BoundedLeastSquares {
  public:
   // Precomputes A^T A. Throws facecap::Error (kBadInput) when sizes disagree, a bound is not
@@ -65,6 +76,15 @@ class BoundedLeastSquares {
   BoundedLeastSquaresSummary Solve(const Eigen::VectorXd& target,
                                    std::span<const double> row_weights = {},
                                    std::span<const double> warm_start = {}) const;
+
+  // The same solve under weights made by Weigh (of this solver).
+  BoundedLeastSquaresSummary Solve(const Eigen::VectorXd& target,
+                                   const BoundedLeastSquaresWeights& weights,
+                                   std::span<const double> warm_start = {}) const;
+
+  // The normal equations under `row_weights` (as Solve's). Throws facecap::Error (kBadInput)
+  // on a wrong size or a weight that is negative or not finite.
+  BoundedLeastSquaresWeights Weigh(std::span<const double> row_weights) const;
 
   int rows() const { return static_cast<int>(design_.rows()); }
   int cols() const { return static_cast<int>(design_.cols()); }

@@ -241,6 +241,32 @@ TEST(BoundedLeastSquares, RowWeightsEqualScaledAndDroppedRows) {
   }
 }
 
+TEST(BoundedLeastSquares, OneWeighingServesEveryTarget) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Problem problem = RandomProblem(rng, 90, 12);
+  const BoundedLeastSquares solver(problem.design, problem.lower, problem.upper);
+  std::vector<double> weights(90);
+  for (int r = 0; r < 90; ++r) weights[r] = r % 7 == 0 ? 0.0 : unit(rng);
+  const BoundedLeastSquaresWeights weighed = solver.Weigh(weights);
+  ASSERT_TRUE(weighed.full_rank);
+  for (int target = 0; target < 3; ++target) {
+    // Each target against the solve of its own rows scaled by the weights' square roots.
+    Problem scaled = problem;
+    scaled.target = RandomProblem(rng, 90, 12).target;
+    const Eigen::VectorXd unscaled = scaled.target;
+    for (int r = 0; r < 90; ++r) {
+      scaled.design.row(r) *= std::sqrt(weights[r]);
+      scaled.target(r) *= std::sqrt(weights[r]);
+    }
+    const BoundedLeastSquaresSummary shared = solver.Solve(unscaled, weighed);
+    const BoundedLeastSquaresSummary reference = SolveProblem(scaled);
+    ASSERT_TRUE(shared.ok() && reference.ok());
+    EXPECT_LT((shared.solution - reference.solution).lpNorm<Eigen::Infinity>(), 1e-9);
+    EXPECT_LT(KktViolation(scaled, shared.solution), 1e-9);
+  }
+}
+
 TEST(BoundedLeastSquares, WarmStartGivesTheSameSolutionInOneSolve) {
   std::mt19937 rng(6);
   std::normal_distribution<double> small(0.0, 0.01);
@@ -253,7 +279,7 @@ TEST(BoundedLeastSquares, WarmStartGivesTheSameSolutionInOneSolve) {
   Eigen::VectorXd next = problem.target;
   for (int r = 0; r < next.size(); ++r) next(r) += small(rng);
   const std::vector<double> previous(cold.solution.data(), cold.solution.data() + 19);
-  const BoundedLeastSquaresSummary warm = solver.Solve(next, {}, previous);
+  const BoundedLeastSquaresSummary warm = solver.Solve(next, std::span<const double>(), previous);
   const BoundedLeastSquaresSummary reference = solver.Solve(next);
   ASSERT_TRUE(warm.ok() && reference.ok());
   EXPECT_LT((warm.solution - reference.solution).lpNorm<Eigen::Infinity>(), 1e-10);

@@ -72,7 +72,8 @@ MuscleSolver::MuscleSolver(Eigen::MatrixXd displacement_basis, const MuscleSolve
   normal_with_anchor_.diagonal().array() += kAnchorWeightMm * kAnchorWeightMm;
 }
 
-void MuscleSolver::StandardErrors(std::span<const bool> marker_seen, MuscleSolve* result) const {
+void MuscleSolver::StandardErrors(std::span<const bool> marker_seen,
+                                  MuscleSolverMarkers* seen) const {
   // The normal matrix of every marker less the unseen ones' share: most frames miss a few.
   Eigen::MatrixXd normal = normal_with_anchor_;
   if (!marker_seen.empty()) {
@@ -88,56 +89,70 @@ void MuscleSolver::StandardErrors(std::span<const bool> marker_seen, MuscleSolve
   const int n = contractions();
   Eigen::MatrixXd inverse_factor = Eigen::MatrixXd::Identity(n, n);
   factor.matrixL().solveInPlace(inverse_factor);
-  result->standard_error_per_mm.resize(n);
-  result->determined.resize(n);
+  seen->standard_error_per_mm.resize(n);
+  seen->determined.resize(n);
   for (int j = 0; j < n; ++j) {
-    result->standard_error_per_mm[j] = inverse_factor.col(j).norm();
-    result->determined[j] = result->standard_error_per_mm[j] <= max_standard_error_per_mm_;
+    seen->standard_error_per_mm[j] = inverse_factor.col(j).norm();
+    seen->determined[j] = seen->standard_error_per_mm[j] <= max_standard_error_per_mm_;
   }
+}
+
+MuscleSolverMarkers MuscleSolver::Weigh(std::span<const bool> marker_seen) const {
+  if (!marker_seen.empty() && static_cast<int>(marker_seen.size()) != markers()) {
+    throw BadInput("MuscleSolver::Weigh", "marker_seen has " + std::to_string(marker_seen.size()) +
+                                              " entries for " + std::to_string(markers()) +
+                                              " markers");
+  }
+  MuscleSolverMarkers seen;
+  StandardErrors(marker_seen, &seen);
+  if (marker_seen.empty()) {
+    seen.markers_seen = markers();
+    seen.weights = solver_.Weigh({});
+    return seen;
+  }
+  std::vector<double> row_weights(solver_.rows());
+  for (int i = 0; i < markers(); ++i) {
+    seen.markers_seen += marker_seen[i] ? 1 : 0;
+    for (int axis = 0; axis < 3; ++axis) row_weights[3 * i + axis] = marker_seen[i] ? 1 : 0;
+  }
+  seen.weights = solver_.Weigh(row_weights);
+  if (!seen.weights.full_rank && seen.markers_seen > 0) {
+    row_weights.resize(solver_.rows() + contractions(), 1.0);
+    seen.anchored_weights = anchored_solver_.Weigh(row_weights);
+  }
+  return seen;
 }
 
 MuscleSolve MuscleSolver::Solve(const Eigen::VectorXd& displacements_mm,
                                 std::span<const bool> marker_seen,
-                                std::span<const double> previous_contractions,
-                                const MuscleSolve* same_markers_as) const {
-  if (!marker_seen.empty() && static_cast<int>(marker_seen.size()) != markers()) {
-    throw BadInput("MuscleSolver::Solve", "marker_seen has " + std::to_string(marker_seen.size()) +
-                                              " entries for " + std::to_string(markers()) +
-                                              " markers");
-  }
+                                std::span<const double> previous_contractions) const {
+  return Solve(displacements_mm, Weigh(marker_seen), previous_contractions);
+}
+
+MuscleSolve MuscleSolver::Solve(const Eigen::VectorXd& displacements_mm,
+                                const MuscleSolverMarkers& seen,
+                                std::span<const double> previous_contractions) const {
   MuscleSolve result;
-  if (same_markers_as != nullptr) {
-    result.determined = same_markers_as->determined;
-    result.standard_error_per_mm = same_markers_as->standard_error_per_mm;
-  } else {
-    StandardErrors(marker_seen, &result);
-  }
+  result.markers_seen = seen.markers_seen;
+  result.determined = seen.determined;
+  result.standard_error_per_mm = seen.standard_error_per_mm;
   BoundedLeastSquaresSummary summary;
-  if (marker_seen.empty()) {
-    result.markers_seen = markers();
-    summary = solver_.Solve(displacements_mm, {}, previous_contractions);
+  if (!seen.anchored_weights) {
+    summary = solver_.Solve(displacements_mm, seen.weights, previous_contractions);
   } else {
-    std::vector<double> row_weights(solver_.rows());
-    for (int i = 0; i < markers(); ++i) {
-      result.markers_seen += marker_seen[i] ? 1 : 0;
-      for (int axis = 0; axis < 3; ++axis) row_weights[3 * i + axis] = marker_seen[i] ? 1 : 0;
+    // Some muscles move no seen marker (a side of the face out of view): they are held near
+    // the previous frame's contractions (else the neutral 0) by the anchor rows, the others
+    // solved as before.
+    const int n = contractions();
+    Eigen::VectorXd anchored_target(solver_.rows() + n);
+    anchored_target << displacements_mm, Eigen::VectorXd::Zero(n);
+    if (static_cast<int>(previous_contractions.size()) == n) {
+      for (int j = 0; j < n; ++j)
+        anchored_target(solver_.rows() + j) = kAnchorWeightMm * previous_contractions[j];
     }
-    summary = solver_.Solve(displacements_mm, row_weights, previous_contractions);
-    if (summary.status == BoundedLeastSquaresStatus::kRankDeficient && result.markers_seen > 0) {
-      // Some muscles move no seen marker (a side of the face out of view): they are held near
-      // the previous frame's contractions (else the neutral 0) by the anchor rows, the others
-      // solved as before.
-      const int n = contractions();
-      Eigen::VectorXd anchored_target(solver_.rows() + n);
-      anchored_target << displacements_mm, Eigen::VectorXd::Zero(n);
-      if (static_cast<int>(previous_contractions.size()) == n) {
-        for (int j = 0; j < n; ++j)
-          anchored_target(solver_.rows() + j) = kAnchorWeightMm * previous_contractions[j];
-      }
-      row_weights.resize(solver_.rows() + n, 1.0);
-      summary = anchored_solver_.Solve(anchored_target, row_weights, previous_contractions);
-      result.anchored = summary.status == BoundedLeastSquaresStatus::kSolved;
-    }
+    summary =
+        anchored_solver_.Solve(anchored_target, *seen.anchored_weights, previous_contractions);
+    result.anchored = summary.status == BoundedLeastSquaresStatus::kSolved;
   }
   result.status = summary.status;
   result.message = std::move(summary.message);

@@ -6,6 +6,7 @@
 // mouth opening.
 
 #include <Eigen/Core>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -50,6 +51,18 @@ struct MuscleSolve {
   bool ok() const { return status == BoundedLeastSquaresStatus::kSolved; }
 };
 
+// What every solve over one set of seen markers shares: the weighted normal equations (and those
+// with the anchor rows, where the seen markers leave a muscle undetermined) and the standard
+// errors. Made by MuscleSolver::Weigh; refits with new targets (the sequential fit's steps)
+// share one.
+struct MuscleSolverMarkers {
+  int markers_seen = 0;
+  BoundedLeastSquaresWeights weights;
+  std::optional<BoundedLeastSquaresWeights> anchored_weights;  // When `weights` lacks rank.
+  std::vector<double> standard_error_per_mm;                   // As MuscleSolve's.
+  std::vector<bool> determined;
+};
+
 class MuscleSolver {
  public:
   // `displacement_basis` is M: 3 rows per marker (x, y, z in the face frame, marker after
@@ -67,20 +80,25 @@ class MuscleSolver {
   // row per contraction, 0.01 mm x (c_j - previous c_j) (the neutral 0 without a previous
   // frame), which holds the undetermined ones and barely moves the others; the result says
   // `anchored`. No marker seen at all gives status kRankDeficient, not an exception.
-  // `same_markers_as` (optional): a solve over the same `marker_seen`, whose standard errors
-  // and `determined` are then copied instead of computed again (a refit with a new target).
   // Throws facecap::Error (kBadInput) on wrong sizes.
   MuscleSolve Solve(const Eigen::VectorXd& displacements_mm, std::span<const bool> marker_seen = {},
-                    std::span<const double> previous_contractions = {},
-                    const MuscleSolve* same_markers_as = nullptr) const;
+                    std::span<const double> previous_contractions = {}) const;
+
+  // The same solve over the markers `seen` was made for (by Weigh of this solver).
+  MuscleSolve Solve(const Eigen::VectorXd& displacements_mm, const MuscleSolverMarkers& seen,
+                    std::span<const double> previous_contractions = {}) const;
+
+  // What the solves over `marker_seen` (as Solve's) share. Throws facecap::Error (kBadInput) on
+  // a wrong size.
+  MuscleSolverMarkers Weigh(std::span<const bool> marker_seen) const;
 
   int markers() const { return static_cast<int>(solver_.rows()) / 3; }
   int contractions() const { return solver_.cols(); }
   const BoundedLeastSquares& solver() const { return solver_; }
 
  private:
-  // Fills result->standard_error_per_mm and result->determined.
-  void StandardErrors(std::span<const bool> marker_seen, MuscleSolve* result) const;
+  // Fills seen->standard_error_per_mm and seen->determined.
+  void StandardErrors(std::span<const bool> marker_seen, MuscleSolverMarkers* seen) const;
 
   BoundedLeastSquares anchored_solver_;  // [M; 0.01 I]: the rank-deficient frames.
   BoundedLeastSquares solver_;

@@ -135,7 +135,7 @@ TEST(MuscleSolver, HoldsTheMusclesNoSeenMarkerDeterminesAtTheirPreviousValues) {
   }
   EXPECT_GE(held, 1);
   // With every marker seen the solve is exact and not anchored.
-  const MuscleSolve all = solver.Solve(displacements, {}, previous);
+  const MuscleSolve all = solver.Solve(displacements, std::span<const bool>(), previous);
   EXPECT_FALSE(all.anchored);
   EXPECT_LT((all.contractions - truth).lpNorm<Eigen::Infinity>(), 1e-9);
 }

@@ -126,10 +126,11 @@ ExpressionFrame ExpressionSolver::Solve(std::span<const Eigen::Vector3d> displac
   // out markers until the rest agree with a wrong face is worse than the wrong face).
   Eigen::VectorXd model(3 * markers);
   const auto fit = [&](ExpressionFrame* result) {
-    result->solve = solver_.Solve(g, fitted, previous);
+    const MuscleSolverMarkers weighed = solver_.Weigh(fitted);
+    result->solve = solver_.Solve(g, weighed, previous);
     if (!result->solve.ok()) return -1;
     if (options_.deformation == DeformMode::kSequential) {
-      FitSequential(g, fitted, eyelids, previous, result, &model);
+      FitSequential(g, fitted, weighed, eyelids, previous, result, &model);
     } else {
       model = solver_.solver().design() * result->solve.contractions;
     }
@@ -171,6 +172,7 @@ ExpressionFrame ExpressionSolver::Solve(std::span<const Eigen::Vector3d> displac
 }
 
 void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const bool> fitted,
+                                     const MuscleSolverMarkers& weighed,
                                      const Eigen::VectorXd& eyelids,
                                      std::span<const double> previous, ExpressionFrame* frame,
                                      Eigen::VectorXd* model) const {
@@ -202,7 +204,7 @@ void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const b
   frame->sequential_steps = 0;
   for (int step = 0; step < options_.max_sequential_steps; ++step) {
     const Eigen::VectorXd departure = displacement - basis * frame->solve.contractions;
-    MuscleSolve next = solver_.Solve(g - departure, fitted, previous, &frame->solve);
+    MuscleSolve next = solver_.Solve(g - departure, weighed, previous);
     if (!next.ok()) break;
     const double change = (next.contractions - frame->solve.contractions).cwiseAbs().maxCoeff();
     const double next_misfit2 = evaluate(next.contractions);

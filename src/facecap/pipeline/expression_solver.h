@@ -82,11 +82,12 @@ class ExpressionSolver {
 
  private:
   // The chord iteration on the sequential model from frame->solve (the linear solve), over the
-  // `fitted` markers, with `eyelids` (ContractionNames order; NaN unknown) applied last; `model`
-  // gets the fitted face's marker displacements (3 per marker).
+  // `fitted` markers (`weighed` for them), with `eyelids` (ContractionNames order; NaN unknown)
+  // applied last; `model` gets the fitted face's marker displacements (3 per marker).
   void FitSequential(const Eigen::VectorXd& g, std::span<const bool> fitted,
-                     const Eigen::VectorXd& eyelids, std::span<const double> previous,
-                     ExpressionFrame* frame, Eigen::VectorXd* model) const;
+                     const MuscleSolverMarkers& weighed, const Eigen::VectorXd& eyelids,
+                     std::span<const double> previous, ExpressionFrame* frame,
+                     Eigen::VectorXd* model) const;
 
   std::vector<std::string> contraction_names_;
   std::vector<bool> lid_marker_;
