@@ -32,15 +32,13 @@ WatersField::WatersField(const LinearMuscle& muscle)
       // sqrt is monotone: a squared distance above Rf^2 by more than its rounding has D > Rf.
       outside_distance2_(muscle.falloff_end_mm * muscle.falloff_end_mm * (1.0 + 1e-9)),
       cos_zone_outside_(std::cos(muscle.zone_angle_rad) - 1e-9),
+      cos2_zone_outside_(cos_zone_outside_ * cos_zone_outside_ * (1.0 - 1e-12)),
       zone_angle_rad_(muscle.zone_angle_rad),
       falloff_start_mm_(muscle.falloff_start_mm),
       falloff_end_mm_(muscle.falloff_end_mm),
       strength_mm_(muscle.strength_mm) {}
 
-Eigen::Vector3d WatersField::Displacement(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d to_point = p - attachment_mm_;
-  const double distance2 = to_point.squaredNorm();
-  if (distance2 > outside_distance2_) return Eigen::Vector3d::Zero();
+Eigen::Vector3d WatersField::WithinReach(const Eigen::Vector3d& to_point, double distance2) const {
   const double distance = std::sqrt(distance2);
   if (distance <= 0.0 || distance > falloff_end_mm_) return Eigen::Vector3d::Zero();
   const double cos_mu = std::clamp(to_point.dot(fibre_) / distance, -1.0, 1.0);

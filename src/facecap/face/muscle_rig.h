@@ -41,15 +41,32 @@ class WatersField {
  public:
   explicit WatersField(const LinearMuscle& muscle);
 
-  Eigen::Vector3d Displacement(const Eigen::Vector3d& p) const;
+  // Inline up to the tests that turn points away: those cost no call and no square root
+  // (cos mu < t is along^2 < t^2 D^2 where along = D cos mu > 0 and t > 0).
+  Eigen::Vector3d Displacement(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d to_point = p - attachment_mm_;
+    const double distance2 = to_point.squaredNorm();
+    if (distance2 > outside_distance2_) return Eigen::Vector3d::Zero();
+    if (cos_zone_outside_ > 0.0) {
+      const double along = to_point.dot(fibre_);
+      if (along <= 0.0 || along * along < cos2_zone_outside_ * distance2) {
+        return Eigen::Vector3d::Zero();
+      }
+    }
+    return WithinReach(to_point, distance2);
+  }
 
  private:
+  // Displacement of the point at `to_point` from the attachment, |to_point|^2 = distance2.
+  Eigen::Vector3d WithinReach(const Eigen::Vector3d& to_point, double distance2) const;
+
   Eigen::Vector3d attachment_mm_;
   Eigen::Vector3d fibre_;     // Unit, attachment -> insertion.
   double outside_distance2_;  // Above this squared distance a point is beyond Rf for certain.
   // Below this cosine of mu a point is outside the zone for certain; above it the arc cosine
   // decides, as in WatersDisplacement.
   double cos_zone_outside_;
+  double cos2_zone_outside_;  // Its square, less a rounding margin.
   double zone_angle_rad_;
   double falloff_start_mm_;
   double falloff_end_mm_;
