@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "facecap/face/deformation.h"
@@ -52,16 +53,15 @@ void Solve(benchmark::State& state, facecap::DeformMode deformation) {
   const int markers = solver.marker_count();
   const std::unique_ptr<bool[]> seen(new bool[markers]);
   for (int m = 0; m < markers; ++m) seen[m] = true;
-  std::vector<double> previous;
+  std::optional<facecap::ExpressionFrame> previous;
   size_t frame = 0;
   long steps = 0;
   for (auto _ : state) {
     const facecap::ExpressionFrame result =
         solver.Solve(frames.displacements[frame++ % frames.displacements.size()],
-                     {seen.get(), size_t(markers)}, {}, previous);
+                     {seen.get(), size_t(markers)}, {}, previous ? &*previous : nullptr);
     steps += result.sequential_steps;
-    previous.assign(result.solve.contractions.data(),
-                    result.solve.contractions.data() + result.solve.contractions.size());
+    previous = result;
     benchmark::DoNotOptimize(result.contractions.data());
   }
   state.counters["sequential_steps"] =

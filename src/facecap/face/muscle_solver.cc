@@ -104,6 +104,8 @@ MuscleSolverMarkers MuscleSolver::Weigh(std::span<const bool> marker_seen) const
                                               " markers");
   }
   MuscleSolverMarkers seen;
+  seen.marker_seen.assign(markers(), true);
+  for (size_t i = 0; i < marker_seen.size(); ++i) seen.marker_seen[i] = marker_seen[i];
   StandardErrors(marker_seen, &seen);
   if (marker_seen.empty()) {
     seen.markers_seen = markers();

@@ -56,6 +56,7 @@ struct MuscleSolve {
 // errors. Made by MuscleSolver::Weigh; refits with new targets (the sequential fit's steps)
 // share one.
 struct MuscleSolverMarkers {
+  std::vector<bool> marker_seen;  // Per marker: those it was made for.
   int markers_seen = 0;
   BoundedLeastSquaresWeights weights;
   std::optional<BoundedLeastSquaresWeights> anchored_weights;  // When `weights` lacks rank.

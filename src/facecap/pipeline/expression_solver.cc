@@ -18,6 +18,13 @@ bool IsLidMarker(const Marker& marker) {
          (marker.role == "upper_lid" || marker.role == "lower_lid");
 }
 
+// The contractions of the last frame's solve, the active set's warm start (empty: none).
+std::span<const double> PreviousContractions(const ExpressionFrame* previous) {
+  if (previous == nullptr || !previous->solve.ok()) return {};
+  return {previous->solve.contractions.data(),
+          static_cast<size_t>(previous->solve.contractions.size())};
+}
+
 }  // namespace
 
 void ExpressionSolverOptions::Check() const {
@@ -99,7 +106,7 @@ double ExpressionSolver::EyelidClosure(int eye, double ratio) const {
 ExpressionFrame ExpressionSolver::Solve(std::span<const Eigen::Vector3d> displacement_in_face,
                                         std::span<const bool> marker_seen,
                                         const std::array<std::optional<double>, 2>& eye_ratios,
-                                        std::span<const double> previous) const {
+                                        const ExpressionFrame* previous) const {
   const int markers = marker_count();
   if (static_cast<int>(displacement_in_face.size()) != markers ||
       static_cast<int>(marker_seen.size()) != markers) {
@@ -126,12 +133,20 @@ ExpressionFrame ExpressionSolver::Solve(std::span<const Eigen::Vector3d> displac
   // out markers until the rest agree with a wrong face is worse than the wrong face).
   Eigen::VectorXd model(3 * markers);
   const auto fit = [&](ExpressionFrame* result) {
-    const MuscleSolverMarkers weighed = solver_.Weigh(fitted);
-    result->solve = solver_.Solve(g, weighed, previous);
-    if (!result->solve.ok()) return -1;
+    // Most frames see the markers the last one saw: its weighing serves again.
+    const bool same_markers =
+        previous != nullptr && previous->weighed != nullptr &&
+        std::equal(fitted.begin(), fitted.end(), previous->weighed->marker_seen.begin(),
+                   previous->weighed->marker_seen.end());
+    result->weighed = same_markers
+                          ? previous->weighed
+                          : std::make_shared<const MuscleSolverMarkers>(solver_.Weigh(fitted));
     if (options_.deformation == DeformMode::kSequential) {
-      FitSequential(g, fitted, weighed, eyelids, previous, result, &model);
+      FitSequential(g, fitted, eyelids, previous, result, &model);
+      if (!result->solve.ok()) return -1;
     } else {
+      result->solve = solver_.Solve(g, *result->weighed, PreviousContractions(previous));
+      if (!result->solve.ok()) return -1;
       model = solver_.solver().design() * result->solve.contractions;
     }
     int worst = -1;
@@ -172,9 +187,8 @@ ExpressionFrame ExpressionSolver::Solve(std::span<const Eigen::Vector3d> displac
 }
 
 void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const bool> fitted,
-                                     const MuscleSolverMarkers& weighed,
                                      const Eigen::VectorXd& eyelids,
-                                     std::span<const double> previous, ExpressionFrame* frame,
+                                     const ExpressionFrame* previous, ExpressionFrame* frame,
                                      Eigen::VectorXd* model) const {
   const int markers = marker_count();
   const Eigen::MatrixXd& basis = solver_.solver().design();
@@ -184,7 +198,9 @@ void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const b
   for (int eye = 0; eye < 2; ++eye) {
     if (std::isfinite(eyelids[eyelid_[eye]])) full[eyelid_[eye]] = eyelids[eyelid_[eye]];
   }
-  const int n = static_cast<int>(frame->solve.contractions.size());
+  const int n = solver_.contractions();
+  const MuscleSolverMarkers& weighed = *frame->weighed;
+  const std::span<const double> warm_start = PreviousContractions(previous);
   // Sequential displacements at `c`, and their squared misfit to g over the fitted markers.
   Eigen::VectorXd displacement(3 * markers);
   const auto evaluate = [&](const Eigen::VectorXd& c) {
@@ -199,12 +215,19 @@ void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const b
     }
     return misfit2;
   };
+  // The first step's departure: the last frame's, which the face has barely moved from (the
+  // iteration then starts next to its fixed point and needs about half the steps), else none
+  // (Eq. 3's linear solve).
+  const bool warm = previous != nullptr && previous->departure_mm.size() == 3 * markers;
+  frame->solve =
+      solver_.Solve(warm ? Eigen::VectorXd(g - previous->departure_mm) : g, weighed, warm_start);
+  if (!frame->solve.ok()) return;
   double misfit2 = evaluate(frame->solve.contractions);
   *model = displacement;
   frame->sequential_steps = 0;
   for (int step = 0; step < options_.max_sequential_steps; ++step) {
     const Eigen::VectorXd departure = displacement - basis * frame->solve.contractions;
-    MuscleSolve next = solver_.Solve(g - departure, weighed, previous);
+    MuscleSolve next = solver_.Solve(g - departure, weighed, warm_start);
     if (!next.ok()) break;
     const double change = (next.contractions - frame->solve.contractions).cwiseAbs().maxCoeff();
     const double next_misfit2 = evaluate(next.contractions);
@@ -218,6 +241,7 @@ void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const b
   }
   frame->solve.residual_rms_mm =
       frame->solve.markers_seen > 0 ? std::sqrt(misfit2 / frame->solve.markers_seen) : 0.0;
+  frame->departure_mm = *model - basis * frame->solve.contractions;
 }
 
 }  // namespace facecap

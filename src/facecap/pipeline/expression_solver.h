@@ -14,7 +14,10 @@
 // g - h(c_k), h(c) = sequential(c) - neutral - M c the model's departure from linear at the last
 // estimate, until the contractions change by less than `step_tolerance`. Its fixed point fits
 // the sequential model exactly when the markers are exact, and each step is one warm-started
-// solve of the linear problem.
+// solve of the linear problem. A frame's first step takes the last frame's departure h(c_prev)
+// (the face moves little in a frame), which halves the steps; the steps of a frame share one
+// weighing of its seen markers, and a frame that sees the markers the last one saw reuses its
+// weighing.
 //
 // The lid markers are left out of the least squares: the eyelids are not columns of M (the
 // paper's solve has no eyelids), so a blink would otherwise be explained by the brow and cheek
@@ -23,6 +26,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -55,6 +59,11 @@ struct ExpressionFrame {
   MuscleSolve solve;
   int sequential_steps = 0;  // Linear solves after the first (kSequential), in the last fit.
   int outlier_markers = 0;   // Seen markers left out by outlier_residual_mm.
+  // What the next frame's solve starts from: the weighing of the markers fitted (reused when it
+  // fits the same ones), and the fitted face's departure from Eq. 3's linear model,
+  // h(c) = sequential(c) - neutral - M c, 3 per marker (kSequential; else empty).
+  std::shared_ptr<const MuscleSolverMarkers> weighed;
+  Eigen::VectorXd departure_mm;
   // ContractionNames order: muscles, mouth_open, eyelid_left, eyelid_right. NaN where unknown
   // (a failed solve; an eye whose lids are not both tracked).
   Eigen::VectorXd contractions;
@@ -67,12 +76,12 @@ class ExpressionSolver {
   explicit ExpressionSolver(const FaceModel& model, const ExpressionSolverOptions& options = {});
 
   // displacement_in_face[m], marker_seen[m]: per layout marker. eye_ratios: d_e'/d_e of the
-  // subject's left and right eye, when known. previous: the last frame's solve (warm start), or
-  // empty.
+  // subject's left and right eye, when known. previous: the last frame's solve by this solver
+  // (the warm start: its active set, its weighing, its departure from linear), or null.
   ExpressionFrame Solve(std::span<const Eigen::Vector3d> displacement_in_face,
                         std::span<const bool> marker_seen,
                         const std::array<std::optional<double>, 2>& eye_ratios,
-                        std::span<const double> previous = {}) const;
+                        const ExpressionFrame* previous = nullptr) const;
 
   // Eyelid closure (0 open .. 1 closed) whose lid distance ratio is `ratio`, on the model's curve.
   double EyelidClosure(int eye, double ratio) const;
@@ -81,13 +90,13 @@ class ExpressionSolver {
   int marker_count() const { return static_cast<int>(lid_marker_.size()); }
 
  private:
-  // The chord iteration on the sequential model from frame->solve (the linear solve), over the
-  // `fitted` markers (`weighed` for them), with `eyelids` (ContractionNames order; NaN unknown)
-  // applied last; `model` gets the fitted face's marker displacements (3 per marker).
+  // The chord iteration on the sequential model over the `fitted` markers (frame->weighed for
+  // them), with `eyelids` (ContractionNames order; NaN unknown) applied last, from the departure
+  // of `previous` (else from the linear solve); fills frame->solve and frame->departure_mm, and
+  // `model` with the fitted face's marker displacements (3 per marker).
   void FitSequential(const Eigen::VectorXd& g, std::span<const bool> fitted,
-                     const MuscleSolverMarkers& weighed, const Eigen::VectorXd& eyelids,
-                     std::span<const double> previous, ExpressionFrame* frame,
-                     Eigen::VectorXd* model) const;
+                     const Eigen::VectorXd& eyelids, const ExpressionFrame* previous,
+                     ExpressionFrame* frame, Eigen::VectorXd* model) const;
 
   std::vector<std::string> contraction_names_;
   std::vector<bool> lid_marker_;

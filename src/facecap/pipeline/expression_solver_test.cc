@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <span>
 
 #include "facecap/face/deformation.h"
 #include "facecap/face/expressions.h"
@@ -117,6 +118,51 @@ TEST_F(ExpressionSolverTest, FitsTheSequentialModelWhereTheLinearSolveMisses) {
   EXPECT_LT(sequential.solve.residual_rms_mm, 1e-3);
   EXPECT_GT(linear.solve.residual_rms_mm, 0.1) << "residual_rms_mm is of the model fitted";
   EXPECT_NEAR(sequential.contractions[EyelidLeftIndex(model_->muscles)], 0.7, 0.01);
+}
+
+// The next frame, a little further into the expression, starts from this frame's fit: the same
+// contractions as a solve from scratch, in fewer steps, on the same weighing while the same
+// markers are seen.
+TEST_F(ExpressionSolverTest, StartsFromTheLastFramesFit) {
+  const std::vector<std::string> names = ContractionNames(model_->muscles);
+  Eigen::VectorXd first = Eigen::VectorXd::Zero(ContractionCount(model_->muscles));
+  for (size_t j = 0; j < names.size(); ++j) {
+    if (names[j].rfind("zygomatic_major", 0) == 0) first[j] = 0.7;
+    if (names[j].rfind("labii_nasi", 0) == 0) first[j] = 0.3;
+  }
+  first[MouthOpenIndex(model_->muscles)] = 0.4;
+  Eigen::VectorXd second = first;
+  for (size_t j = 0; j < names.size(); ++j) {
+    if (names[j].rfind("zygomatic_major", 0) == 0) second[j] += 0.03;
+  }
+  second[MouthOpenIndex(model_->muscles)] += 0.02;
+  const int n = MouthOpenIndex(model_->muscles) + 1;
+  const ExpressionSolver solver(*model_);
+  const int markers = solver.marker_count();
+  std::unique_ptr<bool[]> seen(new bool[markers]);
+  for (int m = 0; m < markers; ++m) seen[m] = true;
+  const std::span<const bool> all(seen.get(), size_t(markers));
+
+  const ExpressionFrame last = solver.Solve(SequentialDisplacements(first), all, {});
+  ASSERT_TRUE(last.solve.ok());
+  const std::vector<Eigen::Vector3d> displacements = SequentialDisplacements(second);
+  const ExpressionFrame cold = solver.Solve(displacements, all, {});
+  const ExpressionFrame warm = solver.Solve(displacements, all, {}, &last);
+  ASSERT_TRUE(cold.solve.ok() && warm.solve.ok());
+  EXPECT_LT((warm.solve.contractions - second.head(n)).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT((warm.solve.contractions - cold.solve.contractions).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT(warm.sequential_steps, cold.sequential_steps);
+  EXPECT_EQ(warm.weighed.get(), last.weighed.get()) << "the same markers: the same weighing";
+  EXPECT_NE(cold.weighed.get(), last.weighed.get());
+
+  // A marker hidden: a weighing of its own, without that marker, and the same contractions.
+  seen[30] = false;
+  const ExpressionFrame hidden = solver.Solve(displacements, all, {}, &warm);
+  ASSERT_TRUE(hidden.solve.ok());
+  ASSERT_NE(hidden.weighed.get(), warm.weighed.get());
+  EXPECT_FALSE(hidden.weighed->marker_seen[30]);
+  EXPECT_EQ(hidden.weighed->markers_seen, warm.weighed->markers_seen - 1);
+  EXPECT_LT((hidden.solve.contractions - second.head(n)).cwiseAbs().maxCoeff(), 1e-3);
 }
 
 // One marker 4 mm off (a misplaced point): the fit leaves it out and gives the contractions

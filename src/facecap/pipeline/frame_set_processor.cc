@@ -184,14 +184,11 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
     for (int eye = 0; eye < 2; ++eye) {
       if (result.tracked.eyes[eye]) ratios[eye] = result.tracked.eyes[eye]->ratio;
     }
-    result.expression = solver_.Solve(displacements, std::span<const bool>(seen.get(), markers),
-                                      ratios, previous_solve_);
+    result.expression =
+        solver_.Solve(displacements, std::span<const bool>(seen.get(), markers), ratios,
+                      previous_expression_ ? &*previous_expression_ : nullptr);
     result.solved = result.expression.solve.ok();
-    if (result.solved) {
-      previous_solve_.assign(result.expression.solve.contractions.data(),
-                             result.expression.solve.contractions.data() +
-                                 result.expression.solve.contractions.size());
-    }
+    if (result.solved) previous_expression_ = result.expression;
     times_.solve_s += SecondsSince(start);
   }
   return result;

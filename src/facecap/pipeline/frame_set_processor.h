@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -124,7 +125,7 @@ class FrameSetProcessor {
   std::vector<SingleViewRay> single_view_rays_;
   FrameReconstruction reconstruction_;
   std::vector<Eigen::Vector3d> points_in_rig_;
-  std::vector<double> previous_solve_;
+  std::optional<ExpressionFrame> previous_expression_;  // The last solved frame's.
 };
 
 }  // namespace facecap

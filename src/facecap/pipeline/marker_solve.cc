@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "facecap/face/eye_status.h"
 #include "facecap/face/marker_layout.h"
@@ -152,7 +153,7 @@ nlohmann::ordered_json SolveMarkers(const fs::path& markers_path, const fs::path
                                                     layout.Eye(Side::kRight)};
   std::vector<SolvedFrame> frames;
   std::vector<std::array<std::optional<EyeStatus>, 2>> eyes;
-  std::vector<double> previous;
+  std::optional<ExpressionFrame> previous;  // The last solved frame's.
   int posed = 0, solved = 0;
   for (int f = 0; f < trajectories.frame_count(); ++f) {
     const std::vector<MarkerSample>& samples = trajectories.samples[f];
@@ -196,15 +197,15 @@ nlohmann::ordered_json SolveMarkers(const fs::path& markers_path, const fs::path
                                      in_face_now[upper], in_face_now[lower]);
       ratios[eye] = eyes.back()[eye]->ratio;
     }
-    const ExpressionFrame expression = solver.Solve(
-        displacements, std::span<const bool>(seen.get(), layout.size()), ratios, previous);
+    const ExpressionFrame expression =
+        solver.Solve(displacements, std::span<const bool>(seen.get(), layout.size()), ratios,
+                     previous ? &*previous : nullptr);
     frame.has_expression = expression.solve.ok();
     frame.contractions = expression.contractions;
     frame.fit_residual_mm = expression.solve.residual_rms_mm;
     if (frame.has_expression) {
       ++solved;
-      previous.assign(expression.solve.contractions.data(),
-                      expression.solve.contractions.data() + expression.solve.contractions.size());
+      previous = expression;
     }
   }
 
