@@ -35,8 +35,8 @@ Eigen::Vector3d WatersDisplacement(const LinearMuscle& muscle, const Eigen::Vect
 // alone done once. Most points a sequential deformation asks about lie outside the zone (on the
 // default face 4 in 10 beyond Rf, and 4 in 5 of the rest outside its angle), and are turned
 // away by the squared distance and the cosine of the angle, before the square root and the arc
-// cosine are taken. Gives WatersDisplacement's values to the
-// bit. Keeps a copy of the muscle's parameters.
+// cosine are taken. Gives WatersDisplacement's values to the bit. Keeps a copy of the muscle's
+// parameters.
 class WatersField {
  public:
   explicit WatersField(const LinearMuscle& muscle);

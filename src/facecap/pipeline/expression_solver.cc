@@ -225,19 +225,45 @@ void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const b
   double misfit2 = evaluate(frame->solve.contractions);
   *model = displacement;
   frame->sequential_steps = 0;
+  // The departure the last solve was made with, and the step before's departure in and out.
+  Eigen::VectorXd input = warm ? previous->departure_mm : Eigen::VectorXd::Zero(3 * markers);
+  Eigen::VectorXd last_input, last_output;
   for (int step = 0; step < options_.max_sequential_steps; ++step) {
-    const Eigen::VectorXd departure = displacement - basis * frame->solve.contractions;
-    MuscleSolve next = solver_.Solve(g - departure, weighed, warm_start);
-    if (!next.ok()) break;
-    const double change = (next.contractions - frame->solve.contractions).cwiseAbs().maxCoeff();
-    const double next_misfit2 = evaluate(next.contractions);
-    // The chord step can overshoot where the model bends hard; a step that fits worse ends it.
-    if (next_misfit2 > misfit2 && change > options_.step_tolerance) break;
-    frame->solve = std::move(next);
+    const Eigen::VectorXd output = *model - basis * frame->solve.contractions;
+    // The chord step takes `output` as the next departure. Where the model bends hard it
+    // converges slowly (up to 20 steps on the standard take's open-mouth smiles); Anderson
+    // mixing of depth 1 (Walker and Ni 2011) takes the combination of the last two outputs
+    // whose changes (output - input) cancel best, and is dropped for the plain step when it
+    // fits worse.
+    Eigen::VectorXd mixed;
+    if (last_output.size() > 0) {
+      const Eigen::VectorXd change_of_change = (output - input) - (last_output - last_input);
+      const double norm2 = change_of_change.squaredNorm();
+      if (norm2 > 0.0) {
+        mixed = output - change_of_change.dot(output - input) / norm2 * (output - last_output);
+      }
+    }
+    last_input = input;
+    last_output = output;
+    const auto try_step = [&](const Eigen::VectorXd& departure) -> std::optional<double> {
+      MuscleSolve next = solver_.Solve(g - departure, weighed, warm_start);
+      if (!next.ok()) return std::nullopt;
+      const double change = (next.contractions - frame->solve.contractions).cwiseAbs().maxCoeff();
+      const double next_misfit2 = evaluate(next.contractions);
+      // A step can overshoot where the model bends hard; one that fits worse is not taken.
+      if (next_misfit2 > misfit2 && change > options_.step_tolerance) return std::nullopt;
+      frame->solve = std::move(next);
+      misfit2 = next_misfit2;
+      *model = displacement;
+      input = departure;
+      return change;
+    };
+    std::optional<double> change = mixed.size() > 0 ? try_step(mixed) : std::nullopt;
+    if (!change && mixed.size() > 0) last_output.resize(0);  // Start the mixing again.
+    if (!change) change = try_step(output);
+    if (!change) break;
     frame->sequential_steps = step + 1;
-    misfit2 = next_misfit2;
-    *model = displacement;
-    if (change <= options_.step_tolerance) break;
+    if (*change <= options_.step_tolerance) break;
   }
   frame->solve.residual_rms_mm =
       frame->solve.markers_seen > 0 ? std::sqrt(misfit2 / frame->solve.markers_seen) : 0.0;

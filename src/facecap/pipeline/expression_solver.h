@@ -14,7 +14,8 @@
 // g - h(c_k), h(c) = sequential(c) - neutral - M c the model's departure from linear at the last
 // estimate, until the contractions change by less than `step_tolerance`. Its fixed point fits
 // the sequential model exactly when the markers are exact, and each step is one warm-started
-// solve of the linear problem. A frame's first step takes the last frame's departure h(c_prev)
+// solve of the linear problem, its departure mixed with the step before's (Anderson mixing of
+// depth 1) where that fits better. A frame's first step takes the last frame's departure h(c_prev)
 // (the face moves little in a frame), which halves the steps; the steps of a frame share one
 // weighing of its seen markers, and a frame that sees the markers the last one saw reuses its
 // weighing.

@@ -120,6 +120,25 @@ TEST_F(ExpressionSolverTest, FitsTheSequentialModelWhereTheLinearSolveMisses) {
   EXPECT_NEAR(sequential.contractions[EyelidLeftIndex(model_->muscles)], 0.7, 0.01);
 }
 
+// The strongest named expressions bend the sequential model most: the chord steps alone crawl
+// there (fear: 9 steps) and stop short (surprise: 5e-3 off, its steps changing by less than
+// the tolerance); with the mixing every one is within the tolerance in at most 7.
+TEST_F(ExpressionSolverTest, FitsTheStrongestExpressionsWithinTheStepTolerance) {
+  const ExpressionSolver solver(*model_);
+  const int markers = solver.marker_count();
+  std::unique_ptr<bool[]> seen(new bool[markers]);
+  for (int m = 0; m < markers; ++m) seen[m] = true;
+  const int n = MouthOpenIndex(model_->muscles) + 1;
+  for (const std::string& name : ExpressionNames()) {
+    const Eigen::VectorXd truth = NamedExpression(model_->muscles, name);
+    const ExpressionFrame frame =
+        solver.Solve(SequentialDisplacements(truth), {seen.get(), size_t(markers)}, {});
+    ASSERT_TRUE(frame.solve.ok()) << name;
+    EXPECT_LT((frame.solve.contractions - truth.head(n)).cwiseAbs().maxCoeff(), 1e-3) << name;
+    EXPECT_LE(frame.sequential_steps, 7) << name;
+  }
+}
+
 // The next frame, a little further into the expression, starts from this frame's fit: the same
 // contractions as a solve from scratch, in fewer steps, on the same weighing while the same
 // markers are seen.
