@@ -231,7 +231,7 @@ void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const b
   for (int step = 0; step < options_.max_sequential_steps; ++step) {
     const Eigen::VectorXd output = *model - basis * frame->solve.contractions;
     // The chord step takes `output` as the next departure. Where the model bends hard it
-    // converges slowly (up to 20 steps on the standard take's open-mouth smiles); Anderson
+    // converges slowly (7 frames of the standard take reached the 20-step limit); Anderson
     // mixing of depth 1 (Walker and Ni 2011) takes the combination of the last two outputs
     // whose changes (output - input) cancel best, and is dropped for the plain step when it
     // fits worse.
