@@ -82,7 +82,6 @@ BoundedLeastSquaresWeights BoundedLeastSquares::Weigh(std::span<const double> ro
   const Eigen::VectorXd& weights = weighted.row_weights;
   const int changed = static_cast<int>((weights.array() != 1.0).count());
   if (changed == 0) return weighted;
-  weighted.unit = false;
   // A few down-weighted rows (missing markers) are cheaper as rank-one corrections of the
   // precomputed A^T A than as a product.
   if (4 * changed < m) {
@@ -96,9 +95,9 @@ BoundedLeastSquaresWeights BoundedLeastSquares::Weigh(std::span<const double> ro
   }
   // Down-weighted rows can take away column rank; the minimiser is then not unique (the box
   // still bounds it), and the unknowns it leaves free are not determined by the data.
-  weighted.factor.compute(weighted.normal);
-  weighted.full_rank = weighted.factor.info() == Eigen::Success &&
-                       weighted.factor.rcond() >= kMinReciprocalCondition;
+  weighted.factor.emplace(weighted.normal);
+  weighted.full_rank = weighted.factor->info() == Eigen::Success &&
+                       weighted.factor->rcond() >= kMinReciprocalCondition;
   return weighted;
 }
 
@@ -127,8 +126,8 @@ BoundedLeastSquaresSummary BoundedLeastSquares::Solve(const Eigen::VectorXd& tar
   // Normal equations H x = c of the weighted problem.
   const Eigen::VectorXd& weights = weighted.row_weights;
   const Eigen::VectorXd c = design_.transpose() * weights.cwiseProduct(target);
-  const Eigen::MatrixXd& h = weighted.unit ? normal_ : weighted.normal;
-  const Eigen::LLT<Eigen::MatrixXd>& h_factor = weighted.unit ? normal_factor_ : weighted.factor;
+  const Eigen::MatrixXd& h = weighted.factor ? weighted.normal : normal_;
+  const Eigen::LLT<Eigen::MatrixXd>& h_factor = weighted.factor ? *weighted.factor : normal_factor_;
 
   BoundedLeastSquaresSummary summary;
   if (!weighted.full_rank) {

@@ -12,6 +12,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -50,11 +51,12 @@ struct BoundedLeastSquaresSummary {
 // of a solve that does not depend on the target. Solves of several targets under the same
 // weights (the steps of a chord iteration) share one. Made by BoundedLeastSquares::Weigh.
 struct BoundedLeastSquaresWeights {
-  Eigen::VectorXd row_weights;         // W's diagonal.
-  bool unit = true;                    // W = I: H is the solver's own A^T A, factorised once.
-  Eigen::MatrixXd normal;              // H, when not `unit`.
-  Eigen::LLT<Eigen::MatrixXd> factor;  // Of `normal`, when not `unit`.
-  bool full_rank = true;               // H is positive definite to kMinReciprocalCondition.
+  Eigen::VectorXd row_weights;  // W's diagonal.
+  // H and its factor when W is not I; without them H is the solver's own A^T A, factorised
+  // once.
+  Eigen::MatrixXd normal;
+  std::optional<Eigen::LLT<Eigen::MatrixXd>> factor;
+  bool full_rank = true;  // H is positive definite to kMinReciprocalCondition.
 };
 
 class BoundedLeastSquares {
