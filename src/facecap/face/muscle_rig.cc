@@ -42,7 +42,6 @@ Eigen::Vector3d WatersField::WithinReach(const Eigen::Vector3d& to_point, double
   const double distance = std::sqrt(distance2);
   if (distance <= 0.0 || distance > falloff_end_mm_) return Eigen::Vector3d::Zero();
   const double cos_mu = std::clamp(to_point.dot(fibre_) / distance, -1.0, 1.0);
-  if (cos_mu < cos_zone_outside_) return Eigen::Vector3d::Zero();
   const double mu = std::acos(cos_mu);
   if (mu >= zone_angle_rad_) return Eigen::Vector3d::Zero();
   const double angular = std::cos(mu / zone_angle_rad_ * M_PI_2);

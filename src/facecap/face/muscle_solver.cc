@@ -107,15 +107,10 @@ MuscleSolverMarkers MuscleSolver::Weigh(std::span<const bool> marker_seen) const
   seen.marker_seen.assign(markers(), true);
   for (size_t i = 0; i < marker_seen.size(); ++i) seen.marker_seen[i] = marker_seen[i];
   StandardErrors(marker_seen, &seen);
-  if (marker_seen.empty()) {
-    seen.markers_seen = markers();
-    seen.weights = solver_.Weigh({});
-    return seen;
-  }
   std::vector<double> row_weights(solver_.rows());
   for (int i = 0; i < markers(); ++i) {
-    seen.markers_seen += marker_seen[i] ? 1 : 0;
-    for (int axis = 0; axis < 3; ++axis) row_weights[3 * i + axis] = marker_seen[i] ? 1 : 0;
+    seen.markers_seen += seen.marker_seen[i] ? 1 : 0;
+    for (int axis = 0; axis < 3; ++axis) row_weights[3 * i + axis] = seen.marker_seen[i] ? 1 : 0;
   }
   seen.weights = solver_.Weigh(row_weights);
   if (!seen.weights.full_rank && seen.markers_seen > 0) {
