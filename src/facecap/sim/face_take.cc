@@ -357,7 +357,7 @@ FaceTakeRenderer::FaceTakeRenderer(const Rig& rig, const Performer& performer,
   }
   // A marker on the lip's edge overhangs the slit, and more so as the mouth opens: the part of
   // its disc over the slit is seen in front of the cavity or the teeth, so the props carry the
-  // discs as the skin does (the visibility truth already counts that part as seen). 30 mm: the
+  // discs as the skin does, and the visibility truth counts that part as seen. 30 mm: the
   // cavity lies 14 mm behind the lips and the lower lip travels with the jaw.
   for (RenderMesh& prop : s.props_in_face) AssignDiscsToTriangles(s.discs, 30.0f, prop);
   s.props = s.props_in_face;
@@ -571,7 +571,7 @@ FaceTakeRenderer::FrameTruth FaceTakeRenderer::Render(int frame) {
       }
       for (size_t m = 0; m < s.discs.size(); ++m) {
         const DiscVisibility visibility =
-            MeasureDiscVisibility(s.rasterizers[c], truth.markers_in_rig[m],
+            MeasureDiscVisibility(s.rasterizers[c], static_cast<int>(m), truth.markers_in_rig[m],
                                   truth.marker_normals_in_rig[m], s.discs[m].radius_mm);
         truth.visible_fraction[c][m] = dark[c] ? 0.0 : visibility.visible_fraction;
         truth.centre_px[c][m] = visibility.centre_px;

@@ -1,8 +1,8 @@
 #pragma once
 
-// How much of a marker disc a camera sees (truth/visibility.csv): the share of the disc's area
-// that is in front of the camera, inside the image, on the side of the surface facing the
-// camera and not behind anything else in the depth buffer.
+// How much of a marker disc a camera sees (truth/visibility.csv): the share of the disc's image
+// that the rasteriser drew, inside the image and not hidden by anything in front of it, by skin
+// over its rim or by another disc.
 
 #include <Eigen/Core>
 
@@ -31,9 +31,9 @@ struct DiscVisibility {
   double view_angle_deg = 90;
 };
 
-// `rasterizer` must hold the depth of the scene the disc lies in (its last pass, unjittered) for
-// its camera. The disc is sampled at 48 points of equal area.
-DiscVisibility MeasureDiscVisibility(const Rasterizer& rasterizer,
+// `rasterizer` must have drawn the scene the disc lies in (its last pass, unjittered) for its
+// camera, with the disc as disc_index of the pass's discs.
+DiscVisibility MeasureDiscVisibility(const Rasterizer& rasterizer, int disc_index,
                                      const Eigen::Vector3d& centre_in_rig,
                                      const Eigen::Vector3d& normal_in_rig, double radius_mm);
 

@@ -60,6 +60,7 @@ Rasterizer::Rasterizer(const Camera& camera)
   const size_t pixels = static_cast<size_t>(width_) * height_;
   depth_.assign(pixels, 0.0f);
   pass_.assign(pixels, 0.0f);
+  disc_shares_.assign(pixels, PixelDiscShares{});
   background_.assign(height_, 0.0f);
   accumulated_ = cv::Mat(height_, width_, CV_32FC1, cv::Scalar(0));
   min_x_ = 0;
@@ -114,6 +115,71 @@ void Rasterizer::ProjectMesh(const RenderMesh& mesh, const RenderLighting* light
     vertex.specular = specular;
     vertex.radiance = light * mesh.albedo[i] + specular;
   }
+}
+
+void Rasterizer::PixelDiscShares::Cover(int disc, float coverage) {
+  share[0] *= 1 - coverage;
+  share[1] *= 1 - coverage;
+  const int slot = share[0] <= share[1] ? 0 : 1;
+  if (coverage > share[slot]) {
+    this->disc[slot] = disc;
+    share[slot] = coverage;
+  }
+}
+
+float Rasterizer::DiscShare(const Eigen::Vector3f& point_in_cam, int d, float& t) const {
+  const Eigen::Vector3f& normal = disc_normals_in_cam_[d];
+  const float facing = point_in_cam.dot(normal);
+  if (facing >= 0) return 0;  // Seen from behind, or edge on.
+  t = discs_in_cam_[d].dot(normal) / facing;
+  if (t <= 0) return 0;
+  const Eigen::Vector3f from_centre = t * point_in_cam - discs_in_cam_[d];
+  const float distance2 = from_centre.squaredNorm();
+  // A sensor pixel integrates the light over its area. The disc's share of the pixel is taken as
+  // a ramp one pixel wide across its rim in the image (the box filter's response to a straight
+  // edge): the rim's distance in pixels is its distance on the plane over the rate at which that
+  // distance changes per pixel. Point samples, even jittered over a few passes, alias the rim and
+  // move a small disc's image by up to a tenth of a pixel against its projected centre.
+  const float mm_per_px = RimMillimetresPerPixel(point_in_cam, normal, from_centre, t);
+  const float reach = disc_radius_[d] + 0.5f * mm_per_px;
+  if (distance2 >= reach * reach) return 0;
+  return std::clamp((disc_radius_[d] - std::sqrt(distance2)) / mm_per_px + 0.5f, 0.0f, 1.0f);
+}
+
+float Rasterizer::DrawnDiscShareAt(int x, int y, int disc) const {
+  const PixelDiscShares& shares = disc_shares_[static_cast<size_t>(y) * width_ + x];
+  for (int slot = 0; slot < 2; ++slot)
+    if (shares.disc[slot] == disc) return shares.share[slot];
+  return 0;
+}
+
+float Rasterizer::UnoccludedDiscShareAt(int x, int y, int disc) const {
+  // The pixel's sample in the last pass looked at the scene point that projects to its centre
+  // less the pass's jitter.
+  const Eigen::Vector3f ray =
+      camera_.PixelToRayInCam(Eigen::Vector2d(x - jitter_.x(), y - jitter_.y())).cast<float>();
+  float t = 0;
+  return DiscShare(ray, disc, t);
+}
+
+float Rasterizer::RimMillimetresPerPixel(const Eigen::Vector3f& point_in_cam,
+                                         const Eigen::Vector3f& normal_in_cam,
+                                         const Eigen::Vector3f& from_centre, float t) const {
+  // The line of sight t x point meets the plane (normal . (q - centre) = 0); a step of one pixel
+  // moves the point's ray by z / f along x or y, and its meeting with the plane by
+  // dq = t (dr - r (n . dr) / (n . r)), whatever the length of r. The distance from the centre
+  // changes by the radial component of dq. Pinhole: the lens's distortion changes that rate by a
+  // few percent only.
+  const float facing = point_in_cam.dot(normal_in_cam);
+  const float step_x = point_in_cam.z() / fx_, step_y = point_in_cam.z() / fy_;
+  const Eigen::Vector3f dq_dx =
+      t * (Eigen::Vector3f(step_x, 0, 0) - point_in_cam * (normal_in_cam.x() * step_x / facing));
+  const Eigen::Vector3f dq_dy =
+      t * (Eigen::Vector3f(0, step_y, 0) - point_in_cam * (normal_in_cam.y() * step_y / facing));
+  const float distance = from_centre.norm();
+  if (distance < 1e-6f) return std::max(dq_dx.norm(), dq_dy.norm());
+  const Eigen::Vector3f radial = from_centre / distance;
+  return std::max(std::hypot(radial.dot(dq_dx), radial.dot(dq_dy)), 1e-6f);
 }
 
 void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& c, const int* discs,
@@ -191,6 +257,7 @@ void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& 
     const int xs = static_cast<int>(std::ceil(low)), xe = static_cast<int>(std::floor(high));
     float* depth_row = depth_.data() + static_cast<size_t>(y) * width_;
     float* pass_row = pass_.data() + static_cast<size_t>(y) * width_;
+    PixelDiscShares* shares_row = disc_shares_.data() + static_cast<size_t>(y) * width_;
     float wa = wa_row + (xs - x0) * dwa_dx;
     float wb = wb_row + (xs - x0) * dwb_dx;
     for (int x = xs; x <= xe; ++x, wa += dwa_dx, wb += dwb_dx) {
@@ -198,6 +265,9 @@ void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& 
       const float inverse_depth = wa * ia + wb * ib + wc * ic;
       if (inverse_depth <= depth_row[x]) continue;
       depth_row[x] = inverse_depth;
+      // The fragment drawn last decides what the pixel shows.
+      PixelDiscShares& shares = shares_row[x];
+      shares = {};
       const float z = 1.0f / inverse_depth;
       float radiance = (wa * ra + wb * rb + wc * rc) * z;
       if (disc_count > 0) {
@@ -208,17 +278,9 @@ void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& 
                                       (wc * ic) * z * c.point_in_cam;
         for (int k = 0; k < disc_count; ++k) {
           const int d = discs[k];
-          const Eigen::Vector3f& normal = disc_normals_in_cam_[d];
-          const float facing = point.dot(normal);
-          if (facing >= 0) continue;  // Seen from behind, or edge on.
-          const float t = discs_in_cam_[d].dot(normal) / facing;
-          if (t <= 0 || (t - 1) * point.z() > kDiscSinkMm) continue;
-          const Eigen::Vector3f on_plane = t * point;
-          const float reach = disc_radius_[d] + 0.5f * disc_edge_mm_;
-          const float distance2 = (on_plane - discs_in_cam_[d]).squaredNorm();
-          if (distance2 >= reach * reach) continue;
-          const float coverage = std::clamp(
-              (disc_radius_[d] - std::sqrt(distance2)) / disc_edge_mm_ + 0.5f, 0.0f, 1.0f);
+          float t = 0;
+          const float coverage = DiscShare(point, d, t);
+          if (coverage <= 0 || (t - 1) * point.z() > kDiscSinkMm) continue;
           float disc_radiance = disc_radiance_dn_[d];
           if (disc_radiance < 0) {  // Matte: the skin's light and highlight, on its albedo.
             const float light =
@@ -228,6 +290,7 @@ void Rasterizer::RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& 
             disc_radiance = light * disc_albedo_[d] + specular;
           }
           radiance += coverage * (disc_radiance - radiance);
+          shares.Cover(d, coverage);
         }
       }
       pass_row[x] = radiance;
@@ -252,7 +315,6 @@ void Rasterizer::DrawPass(const std::vector<const RenderMesh*>& meshes,
                           const std::vector<RenderDisc>& discs, const RenderLighting& lighting,
                           const Eigen::Vector2f& jitter_px, float weight) {
   jitter_ = jitter_px;
-  disc_edge_mm_ = lighting.disc_edge_mm;
   for (int y = 0; y < height_; ++y) {
     background_[y] =
         lighting.background_top_dn + (lighting.background_bottom_dn - lighting.background_top_dn) *
@@ -330,6 +392,8 @@ void Rasterizer::ClearPass() {
     float* depth_row = depth_.data() + static_cast<size_t>(y) * width_;
     std::fill(pass_row + min_x_, pass_row + max_x_ + 1, background_[y]);
     std::fill(depth_row + min_x_, depth_row + max_x_ + 1, 0.0f);
+    PixelDiscShares* shares_row = disc_shares_.data() + static_cast<size_t>(y) * width_;
+    std::fill(shares_row + min_x_, shares_row + max_x_ + 1, PixelDiscShares{});
   }
 }
 

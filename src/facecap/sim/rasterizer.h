@@ -23,13 +23,13 @@
 namespace facecap {
 
 // A marker: a flat disc of radius_mm at centre_in_rig, in the plane through it with normal
-// normal_in_rig (unit, out of the skin), as a sticker lies on the skin and as the truth
-// (marker_visibility.h) samples it. It shows on the surface fragments of the triangles it is
-// assigned to (AssignDiscsToTriangles) where the pixel's line of sight meets the disc's plane
-// within the radius, not behind that fragment by more than kDiscSinkMm; so its image is the
-// projection of the flat disc, and its centroid that of the centre, also on the ridge of the nose
-// (a disc draped over a ridge would show its near flank and hide the far one, shifting its image
-// by up to a pixel from the projected centre).
+// normal_in_rig (unit, out of the skin), as a sticker lies on the skin. It shows on the surface
+// fragments of the triangles it is assigned to (AssignDiscsToTriangles) where the pixel's line of
+// sight meets the disc's plane within the radius, not behind that fragment by more than
+// kDiscSinkMm; so its image is the projection of the flat disc, and its centroid that of the
+// centre, also on the ridge of the nose (a disc draped over a ridge would show its near flank and
+// hide the far one, shifting its image by up to a pixel from the projected centre). The truth
+// (marker_visibility.h) reads from the rasteriser how much of it each pass drew.
 struct RenderDisc {
   Eigen::Vector3f centre_in_rig;
   float radius_mm = 3;
@@ -68,7 +68,6 @@ struct RenderLighting {
   float specular_exponent = 40;
   float background_top_dn = 60;
   float background_bottom_dn = 40;
-  float disc_edge_mm = 0.25f;  // Width of a disc's soft edge (anti-aliasing within a pass).
 };
 
 class Rasterizer {
@@ -94,10 +93,26 @@ class Rasterizer {
   // Inverse depth (1/z in the camera, 0 where nothing was drawn) of the last pass drawn, kept
   // until the next pass: with zero jitter, what marker visibility is judged against.
   float InverseDepthAt(int x, int y) const { return depth_[y * width_ + x]; }
+  // The share of pixel (x, y) that disc `disc` (an index into the last pass's discs) covers in
+  // the image of the last pass: 0 where something in front hides it, where the skin it is drawn
+  // on is not there, or where a disc drawn after it covers it.
+  float DrawnDiscShareAt(int x, int y, int disc) const;
+  // The share it would cover there with nothing in front of it and its whole plane drawn; also
+  // for pixels outside the image. Over the disc's image this sums to its full area, against which
+  // the drawn shares tell how much of it is seen.
+  float UnoccludedDiscShareAt(int x, int y, int disc) const;
 
   const Camera& camera() const { return camera_; }
 
  private:
+  // What a pixel shows of the discs: the two that cover most of it, with their shares after the
+  // discs drawn over them (at most two discs meet at a pixel where markers touch).
+  struct PixelDiscShares {
+    int disc[2] = {-1, -1};
+    float share[2] = {0, 0};
+    // Disc `disc` drawn over what the pixel shows, covering `coverage` of it.
+    void Cover(int disc, float coverage);
+  };
   // A vertex in the camera frame with its shading, and where it lands on screen.
   struct Vertex {
     Eigen::Vector3f point_in_cam;
@@ -113,6 +128,16 @@ class Rasterizer {
   void RasterTriangle(const Vertex& a, const Vertex& b, const Vertex& c, const int* discs,
                       int disc_count, int depth);
   Vertex Project(const Eigen::Vector3f& point_in_cam) const;
+  // The share of the pixel whose line of sight runs through point_in_cam (any point on it) that
+  // disc d covers, with nothing in front; sets t, where that line meets the disc's plane at
+  // t x point_in_cam. 0 for a disc seen from behind.
+  float DiscShare(const Eigen::Vector3f& point_in_cam, int d, float& t) const;
+  // How many millimetres the line of sight's meeting with a disc's plane moves away from the
+  // disc's centre per pixel of image motion across the rim, at the sample whose line of sight
+  // through point_in_cam meets the plane at t x point_in_cam, from_centre away from the centre.
+  float RimMillimetresPerPixel(const Eigen::Vector3f& point_in_cam,
+                               const Eigen::Vector3f& normal_in_cam,
+                               const Eigen::Vector3f& from_centre, float t) const;
   void ClearPass();
   bool IsFrontFace(const Eigen::Vector3i& triangle) const;
 
@@ -123,15 +148,15 @@ class Rasterizer {
   Eigen::Vector3f cam_from_rig_translation_;
   Eigen::Vector2f jitter_{0, 0};
 
-  std::vector<float> depth_;       // Inverse depth of the current pass.
-  std::vector<float> pass_;        // Radiance of the current pass.
-  std::vector<float> background_;  // Per row.
+  std::vector<float> depth_;                  // Inverse depth of the current pass.
+  std::vector<float> pass_;                   // Radiance of the current pass.
+  std::vector<PixelDiscShares> disc_shares_;  // Of the current pass.
+  std::vector<float> background_;             // Per row.
   cv::Mat accumulated_;
   std::vector<Vertex> vertices_;  // Projected vertices of the mesh being drawn.
   std::vector<Eigen::Vector3f> discs_in_cam_;
   std::vector<Eigen::Vector3f> disc_normals_in_cam_;
   std::vector<float> disc_radius_, disc_albedo_, disc_radiance_dn_;
-  float disc_edge_mm_ = 0.25f;
   // Background the pass buffer was last filled with outside the drawn region.
   float filled_background_top_ = -1, filled_background_bottom_ = -1;
   // Region touched by the current pass (for clearing and accumulation).

@@ -126,6 +126,47 @@ TEST(RasterizerTest, SlantedDiscIsAnEllipseCentredOnItsProjection) {
   EXPECT_NEAR(area_px, expected_area, 0.15 * expected_area);
 }
 
+// A pixel integrates the light over its area, so a disc's image is centred on the disc's
+// projection whatever sub-pixel phase it falls at, even drawn in one pass of point samples (the
+// rim's one-pixel ramp, rasterizer.cc): 0.005-0.028 px RMS over 36 phases for 3 and 6 mm discs,
+// face on and at 60 deg. With a ramp a quarter of a millimetre wide (under half a pixel), as
+// before, the centroid moved by 0.06-0.15 px RMS with the phase, and by up to 0.27 px.
+TEST(RasterizerTest, AOnePassDiscIsCentredOnItsProjectionAtEverySubPixelPhase) {
+  const Camera camera = TestCamera(0);
+  Rasterizer rasterizer(camera);
+  constexpr float kDistanceMm = 400;  // 1.5 px per mm at f = 600, as the face takes.
+  for (const float tilt_deg : {0.0f, 60.0f}) {
+    const float tilt = tilt_deg * std::numbers::pi_v<float> / 180;
+    const Eigen::Vector3f normal(0.6f * std::sin(tilt), 0.8f * std::sin(tilt), -std::cos(tilt));
+    const Eigen::Vector3f axis_u = normal.cross(Eigen::Vector3f::UnitX()).normalized();
+    const Eigen::Vector3f axis_v = normal.cross(axis_u);
+    for (const float radius_mm : {1.5f, 3.0f}) {
+      double squared_sum = 0, largest = 0;
+      int phases = 0;
+      for (int i = 0; i < 6; ++i) {
+        for (int j = 0; j < 6; ++j) {
+          const Eigen::Vector3f centre(i / 9.0f, j / 9.0f, kDistanceMm);  // Phases 1/6 px apart.
+          const RenderMesh plane = MakeRectangleMesh(centre, 20 * axis_u, 20 * axis_v, 4, 0.1f);
+          RenderMesh with_disc = plane;
+          const std::vector<RenderDisc> discs = {{centre, radius_mm, normal, 1.0f}};
+          AssignDiscsToTriangles(discs, 0.5f, with_disc);
+          const cv::Mat disc = RenderSupersampled(rasterizer, {&with_disc}, discs, 1) -
+                               RenderSupersampled(rasterizer, {&plane}, {}, 1);
+          const cv::Moments moments = cv::moments(disc);
+          const Eigen::Vector2d centroid(moments.m10 / moments.m00, moments.m01 / moments.m00);
+          const double error = (centroid - *camera.Project(centre.cast<double>())).norm();
+          squared_sum += error * error;
+          largest = std::max(largest, error);
+          ++phases;
+        }
+      }
+      const double rms = std::sqrt(squared_sum / phases);
+      EXPECT_LT(rms, 0.035) << "tilt " << tilt_deg << " deg, radius " << radius_mm << " mm";
+      EXPECT_LT(largest, 0.06) << "tilt " << tilt_deg << " deg, radius " << radius_mm << " mm";
+    }
+  }
+}
+
 TEST(RasterizerTest, LargeTriangleEdgesFollowTheLensDistortion) {
   const Camera camera = TestCamera(-0.3);
   Rasterizer rasterizer(camera);
