@@ -79,9 +79,13 @@ struct MarkerDetectorOptions {
   // Sub-pixel centroid: intensity-weighted over the region grown by centroid_grow_px, after
   // subtracting the local background: a plane a + b x + c y fitted to the ring of width
   // background_ring_px around the grown region (pixels of other regions excluded), so that a
-  // shading gradient under the marker does not pull the centroid.
-  int centroid_grow_px = 2;
-  int background_ring_px = 2;
+  // shading gradient under the marker does not pull the centroid. One pixel each: the region is
+  // already a pixel wider than the disc, so the ring lies 2-3 px beyond the rim, where the blurred
+  // disc has faded, and near enough to follow the skin beside a lid or a lip. On the standard
+  // take, against 2 and 2: centroid RMS 0.132 -> 0.123 px, false detections 0.97 -> 0.37 per
+  // image, tracked labels within 1.5 mm 99.53 -> 99.72%.
+  int centroid_grow_px = 1;
+  int background_ring_px = 1;
   // A pixel's weight is its coverage by the disc, (grey - background) / (plateau - background)
   // with plateau the region's brightest grey (darkest for dark markers), minus weight_floor and
   // clipped to [0, weight_saturation - weight_floor] (see MeasureComponent in
