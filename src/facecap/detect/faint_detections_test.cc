@@ -49,7 +49,7 @@ TEST(FaintDetectionsTest, CalibratesFromTheMedianDetection) {
   EXPECT_EQ(untouched.weak_contrast, 0);
 }
 
-// Twelve markers (grey 200 on skin of 80) and four blobs of lit skin (grey 125): the first
+// Twelve markers (grey 200 on skin of 80) and four blobs of lit skin (grey 120): the first
 // whole image sets the rule and loses the blobs, then every later image and window does too,
 // while a detector with fixed thresholds keeps them.
 TEST(FaintDetectionsTest, TakeMarkerDetectorDropsLitSkinFromItsFirstImageOn) {
@@ -57,7 +57,7 @@ TEST(FaintDetectionsTest, TakeMarkerDetectorDropsLitSkinFromItsFirstImageOn) {
       ScatterSyntheticMarkers(16, 640, 480, 4.5, 60, 30, 0.0, /*seed=*/3);
   ASSERT_EQ(markers.size(), 16u);
   for (SyntheticMarker& marker : markers) marker.contrast = 120;
-  for (int i = 12; i < 16; ++i) markers[i].contrast = 45;
+  for (int i = 12; i < 16; ++i) markers[i].contrast = 40;
   SyntheticImageOptions image_options;
   image_options.background_grey = 80;
   image_options.gradient_x = 0;

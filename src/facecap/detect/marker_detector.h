@@ -79,13 +79,15 @@ struct MarkerDetectorOptions {
   // Sub-pixel centroid: intensity-weighted over the region grown by centroid_grow_px, after
   // subtracting the local background: a plane a + b x + c y fitted to the ring of width
   // background_ring_px around the grown region (pixels of other regions excluded), so that a
-  // shading gradient under the marker does not pull the centroid. One pixel each: the region is
-  // already a pixel wider than the disc, so the ring lies 2-3 px beyond the rim, where the blurred
-  // disc has faded, and near enough to follow the skin beside a lid or a lip. On the standard
-  // take, against 2 and 2: centroid RMS 0.132 -> 0.123 px, false detections 0.97 -> 0.37 per
-  // image, tracked labels within 1.5 mm 99.53 -> 99.72%.
+  // shading gradient under the marker does not pull the centroid. The region is already about a
+  // pixel wider than the disc, so a growth of one pixel puts the ring 2-4 px beyond the rim,
+  // where the blurred disc has faded, near enough to follow the skin beside a lid or a lip. On
+  // the standard take, against a growth of 2: centroid RMS 0.132 -> 0.128 px, false detections
+  // 0.97 -> 0.45 per image, tracked labels within 1.5 mm 99.53 -> 99.61%; on stress seeds 1-3
+  // identity swaps 18, 37, 106 -> 8, 6, 4. A ring of one pixel measured better on the standard
+  // take (0.123 px, 99.72%) but noisier planes on the stress takes (86 swaps on seed 1).
   int centroid_grow_px = 1;
-  int background_ring_px = 1;
+  int background_ring_px = 2;
   // A pixel's weight is its coverage by the disc, (grey - background) / (plateau - background)
   // with plateau the region's brightest grey (darkest for dark markers), minus weight_floor and
   // clipped to [0, weight_saturation - weight_floor] (see MeasureComponent in
