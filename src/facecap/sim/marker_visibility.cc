@@ -21,8 +21,8 @@ DiscVisibility MeasureDiscVisibility(const Rasterizer& rasterizer, int disc_inde
   result.view_angle_deg =
       std::acos(std::clamp(normal.dot((camera_centre - centre_in_rig).normalized()), -1.0, 1.0)) *
       180 / std::numbers::pi;
-  // The disc's image lies within the box of its rim's projection; one pixel more holds its soft
-  // rim. A disc reaching behind the camera is not seen.
+  // The disc's image lies within the box of its rim's projection, its soft rim within half a
+  // pixel more (two are taken). A disc reaching behind the camera is not seen.
   const Eigen::Vector3d helper =
       std::abs(normal.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   const Eigen::Vector3d e1 = normal.cross(helper).normalized();

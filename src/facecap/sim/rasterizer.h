@@ -91,7 +91,7 @@ class Rasterizer {
   const cv::Mat& radiance() const { return accumulated_; }
 
   // Inverse depth (1/z in the camera, 0 where nothing was drawn) of the last pass drawn, kept
-  // until the next pass: with zero jitter, what marker visibility is judged against.
+  // until the next pass: with zero jitter, what the teeth's seen area is judged against.
   float InverseDepthAt(int x, int y) const { return depth_[y * width_ + x]; }
   // The share of pixel (x, y) that disc `disc` (an index into the last pass's discs) covers in
   // the image of the last pass: 0 where something in front hides it, where the skin it is drawn
