@@ -10,20 +10,8 @@
 namespace facecap {
 namespace {
 
-// 320 x 240, f = 600, at the rig's origin looking along +z: 3 px per mm at 200 mm.
-Camera TestCamera() {
-  Camera camera;
-  camera.name = "test";
-  camera.image_width = 320;
-  camera.image_height = 240;
-  camera.fx = camera.fy = 600;
-  camera.cx = 159.5;
-  camera.cy = 119.5;
-  return camera;
-}
-
-constexpr float kDistanceMm = 200;
-constexpr float kRadiusMm = 3;  // 9 px.
+constexpr float kDistanceMm = 200;  // 3 px per mm with MakeTestCamera.
+constexpr float kRadiusMm = 3;      // 9 px.
 const Eigen::Vector3f kTowardsCamera(0, 0, -1);
 
 // Skin facing the camera: the rectangle around `centre` reaching half_width and half_height mm.
@@ -34,7 +22,7 @@ RenderMesh Skin(const Eigen::Vector3f& centre, float half_width, float half_heig
 // Draws one unjittered pass of `meshes` (the first carries the discs) and measures every disc.
 std::vector<double> VisibleFractions(std::vector<RenderMesh> meshes,
                                      const std::vector<RenderDisc>& discs) {
-  Rasterizer rasterizer(TestCamera());
+  Rasterizer rasterizer(MakeTestCamera());
   AssignDiscsToTriangles(discs, 1.0f, meshes[0]);
   std::vector<const RenderMesh*> drawn;
   for (const RenderMesh& mesh : meshes) drawn.push_back(&mesh);
@@ -98,7 +86,7 @@ TEST(MarkerVisibilityTest, ADiscStuckOverAnotherHidesItsPart) {
 
 TEST(MarkerVisibilityTest, TheImageFrameCutsTheDisc) {
   // The disc's centre projects onto the image's left border (x = -0.5 px).
-  const Camera camera = TestCamera();
+  const Camera camera = MakeTestCamera();
   const Eigen::Vector3f centre(static_cast<float>((-0.5 - camera.cx) * kDistanceMm / camera.fx), 0,
                                kDistanceMm);
   EXPECT_NEAR(VisibleFractions({Skin(centre, 20, 20)}, {Disc(centre)})[0], 0.5, 0.01);

@@ -11,19 +11,6 @@
 namespace facecap {
 namespace {
 
-Camera TestCamera(double k1) {
-  Camera camera;
-  camera.name = "test";
-  camera.image_width = 320;
-  camera.image_height = 240;
-  camera.fx = camera.fy = 600;
-  camera.cx = 159.5;
-  camera.cy = 119.5;
-  camera.distortion.k1 = k1;
-  camera.distortion.k2 = k1 == 0 ? 0 : 0.05;
-  return camera;
-}
-
 // Uniform light: radiance = 100 * albedo everywhere, background 0.
 RenderLighting FlatLighting() {
   RenderLighting lighting;
@@ -47,7 +34,7 @@ cv::Mat RenderSupersampled(Rasterizer& rasterizer, const std::vector<const Rende
 }
 
 TEST(RasterizerTest, SquareCoversItsProjectedArea) {
-  Rasterizer rasterizer(TestCamera(0));
+  Rasterizer rasterizer(MakeTestCamera(0));
   // 100 mm at 1000 mm with f = 600: 60 x 60 px.
   const RenderMesh square = MakeRectangleMesh({3, -2, 1000}, {50, 0, 0}, {0, -50, 0}, 4, 1.0f);
   const cv::Mat image = RenderSupersampled(rasterizer, {&square}, {}, 8);
@@ -55,7 +42,7 @@ TEST(RasterizerTest, SquareCoversItsProjectedArea) {
 }
 
 TEST(RasterizerTest, BackFacesAreCulledAndSphereSilhouetteIsRound) {
-  Rasterizer rasterizer(TestCamera(0));
+  Rasterizer rasterizer(MakeTestCamera(0));
   const RenderMesh sphere = MakeSphereMesh({0, 0, 1000}, 80, 48, 1.0f);
   const cv::Mat image = RenderSupersampled(rasterizer, {&sphere}, {}, 4);
   // A sphere of radius R at distance D on the axis projects to a disc of radius
@@ -76,7 +63,7 @@ TEST(RasterizerTest, BackFacesAreCulledAndSphereSilhouetteIsRound) {
 }
 
 TEST(RasterizerTest, NearerSurfaceWinsWhateverTheDrawingOrder) {
-  Rasterizer rasterizer(TestCamera(-0.2));
+  Rasterizer rasterizer(MakeTestCamera(-0.2));
   const RenderMesh near = MakeRectangleMesh({0, 0, 700}, {40, 0, 0}, {0, -40, 0}, 2, 0.2f);
   const RenderMesh far = MakeRectangleMesh({20, 0, 900}, {60, 0, 0}, {0, -60, 0}, 2, 0.8f);
   for (const auto& order :
@@ -88,7 +75,7 @@ TEST(RasterizerTest, NearerSurfaceWinsWhateverTheDrawingOrder) {
 }
 
 TEST(RasterizerTest, SlantedDiscIsAnEllipseCentredOnItsProjection) {
-  const Camera camera = TestCamera(-0.25);
+  const Camera camera = MakeTestCamera(-0.25);
   Rasterizer rasterizer(camera);
   // A plane turned 60 degrees about the vertical axis, off the image centre where distortion is
   // strong; a 6 mm disc on it.
@@ -132,7 +119,7 @@ TEST(RasterizerTest, SlantedDiscIsAnEllipseCentredOnItsProjection) {
 // face on and at 60 deg. With a ramp a quarter of a millimetre wide (under half a pixel), as
 // before, the centroid moved by 0.06-0.15 px RMS with the phase, and by up to 0.27 px.
 TEST(RasterizerTest, AOnePassDiscIsCentredOnItsProjectionAtEverySubPixelPhase) {
-  const Camera camera = TestCamera(0);
+  const Camera camera = MakeTestCamera(0);
   Rasterizer rasterizer(camera);
   constexpr float kDistanceMm = 400;  // 1.5 px per mm at f = 600, as the face takes.
   for (const float tilt_deg : {0.0f, 60.0f}) {
@@ -168,7 +155,7 @@ TEST(RasterizerTest, AOnePassDiscIsCentredOnItsProjectionAtEverySubPixelPhase) {
 }
 
 TEST(RasterizerTest, LargeTriangleEdgesFollowTheLensDistortion) {
-  const Camera camera = TestCamera(-0.3);
+  const Camera camera = MakeTestCamera(-0.3);
   Rasterizer rasterizer(camera);
   // One big quad (two triangles) whose left edge is the 3-D line x = -60 at z = 500, reaching
   // from the top to the bottom of the image, where barrel distortion bends it visibly.

@@ -54,4 +54,17 @@ RenderMesh MakeRectangleMesh(const Eigen::Vector3f& centre_in_rig, const Eigen::
   return mesh;
 }
 
+Camera MakeTestCamera(double k1) {
+  Camera camera;
+  camera.name = "test";
+  camera.image_width = 320;
+  camera.image_height = 240;
+  camera.fx = camera.fy = 600;
+  camera.cx = 159.5;
+  camera.cy = 119.5;
+  camera.distortion.k1 = k1;
+  camera.distortion.k2 = k1 == 0 ? 0 : 0.05;
+  return camera;
+}
+
 }  // namespace facecap
