@@ -23,9 +23,7 @@ DiscVisibility MeasureDiscVisibility(const Rasterizer& rasterizer, int disc_inde
       180 / std::numbers::pi;
   // The disc's image lies within the box of its rim's projection, its soft rim within half a
   // pixel more (two are taken). A disc reaching behind the camera is not seen.
-  const Eigen::Vector3d helper =
-      std::abs(normal.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d e1 = normal.cross(helper).normalized();
+  const Eigen::Vector3d e1 = normal.unitOrthogonal();
   const Eigen::Vector3d e2 = normal.cross(e1);
   constexpr int kRimPoints = 32;
   Eigen::AlignedBox2d box;
