@@ -213,7 +213,7 @@ struct MarkerDetector::Scratch {
 
   // Bit masks over a measured region's patch (MeasureComponent).
   std::vector<RingPixel> ring_pixels;
-  std::vector<double> residuals;
+  std::vector<double> residuals, residuals_sorted;
   std::vector<int> bins;
   std::vector<uint64_t> mask_self, mask_other, mask_grown, mask_outer, mask_near_other, mask_tmp;
   // Window mode: every region measured in this call, by key (nullopt: rejected).
@@ -609,36 +609,45 @@ struct Plane {
   double At(double u, double v) const { return a + b * u + c * v; }
 };
 
-// Least-squares plane through the ring pixels that `use` accepts; the constant mean where they
-// are too few or too one-sided for a plane.
-template <typename Use>
-Plane FitPlane(const std::vector<RingPixel>& ring_pixels, Use use) {
-  double n = 0, su = 0, sv = 0, suu = 0, suv = 0, svv = 0, si = 0, sui = 0, svi = 0;
-  for (const RingPixel& p : ring_pixels) {
-    if (!use(p)) continue;
-    n += 1;
-    su += p.u;
-    sv += p.v;
-    suu += p.u * p.u;
-    suv += p.u * p.v;
-    svv += p.v * p.v;
-    si += p.value;
-    sui += p.u * p.value;
-    svi += p.v * p.value;
+// The sums of the normal equations of a least-squares plane through ring pixels. Integers: the
+// pixels' offsets and grey levels are, so the sums are exact, and the plane without a few
+// outliers is the sums of all less theirs.
+struct PlaneSums {
+  int64_t n = 0, su = 0, sv = 0, suu = 0, suv = 0, svv = 0, si = 0, sui = 0, svi = 0;
+
+  // Adds (weight 1) or removes (weight -1) a pixel.
+  void Add(const RingPixel& p, int weight) {
+    n += weight;
+    su += weight * p.u;
+    sv += weight * p.v;
+    suu += weight * p.u * p.u;
+    suv += weight * p.u * p.v;
+    svv += weight * p.v * p.v;
+    si += weight * p.value;
+    sui += weight * p.u * p.value;
+    svi += weight * p.v * p.value;
   }
-  if (n < 1) return {};
-  // Normal equations [n su sv; su suu suv; sv suv svv] [a b c]^T = [si sui svi]^T by Cramer's
-  // rule.
-  const double det =
-      n * (suu * svv - suv * suv) - su * (su * svv - suv * sv) + sv * (su * suv - suu * sv);
-  if (n < 6 || std::abs(det) <= 1e-6 * n * n * n) return {si / n, 0, 0};
-  return {
-      (si * (suu * svv - suv * suv) - su * (sui * svv - suv * svi) + sv * (sui * suv - suu * svi)) /
-          det,
-      (n * (sui * svv - suv * svi) - si * (su * svv - suv * sv) + sv * (su * svi - sui * sv)) / det,
-      (n * (suu * svi - sui * suv) - su * (su * svi - sui * sv) + si * (su * suv - suu * sv)) /
-          det};
-}
+
+  // The plane; the constant mean where the pixels are too few or too one-sided for a plane.
+  Plane Solve() const {
+    if (n < 1) return {};
+    const double n = this->n, su = this->su, sv = this->sv, suu = this->suu, suv = this->suv,
+                 svv = this->svv, si = this->si, sui = this->sui, svi = this->svi;
+    // Normal equations [n su sv; su suu suv; sv suv svv] [a b c]^T = [si sui svi]^T by Cramer's
+    // rule.
+    const double det =
+        n * (suu * svv - suv * suv) - su * (su * svv - suv * sv) + sv * (su * suv - suu * sv);
+    if (n < 6 || std::abs(det) <= 1e-6 * n * n * n) return {si / n, 0, 0};
+    return {
+        (si * (suu * svv - suv * suv) - su * (sui * svv - suv * svi) +
+         sv * (sui * suv - suu * svi)) /
+            det,
+        (n * (sui * svv - suv * svi) - si * (su * svv - suv * sv) + sv * (su * svi - sui * sv)) /
+            det,
+        (n * (suu * svi - sui * suv) - su * (su * svi - sui * sv) + si * (su * suv - suu * sv)) /
+            det};
+  }
+};
 
 // The element at index size / 2 of `values` (>= 0, not empty) in ascending order; reorders them.
 // A counting pass over bins a quarter grey level wide finds the bin that holds it, and only that
@@ -771,6 +780,7 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
   // ring would tilt the plane and shift the centroid towards it).
   std::vector<RingPixel>& ring_pixels = s.ring_pixels;
   ring_pixels.clear();
+  PlaneSums sums;
   for (int j = 0; j < ph; ++j) {
     const uint8_t* pixels = grey.ptr<uint8_t>(patch.y0 + j) + patch.x0;
     const size_t row = static_cast<size_t>(j) * ms;
@@ -781,21 +791,23 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
         const int i = q * 64 + std::countr_zero(bits);
         bits &= bits - 1;
         ring_pixels.push_back({patch.x0 + i - ox, v, pixels[i]});
+        sums.Add(ring_pixels.back(), 1);
       }
     }
   }
   if (ring_pixels.empty()) return false;
-  Plane plane = FitPlane(ring_pixels, [](const RingPixel&) { return true; });
+  Plane plane = sums.Solve();
   {
     std::vector<double>& residuals = s.residuals;
     residuals.clear();
     for (const RingPixel& p : ring_pixels)
       residuals.push_back(std::abs(p.value - plane.At(p.u, p.v)));
+    s.residuals_sorted.assign(residuals.begin(), residuals.end());
     // 1.4826 x the median absolute residual: the standard deviation of Gaussian noise.
-    const double limit = std::max(3.0 * 1.4826 * MiddleElement(residuals, s.bins), 3.0);
-    plane = FitPlane(ring_pixels, [&](const RingPixel& p) {
-      return std::abs(p.value - plane.At(p.u, p.v)) <= limit;
-    });
+    const double limit = std::max(3.0 * 1.4826 * MiddleElement(s.residuals_sorted, s.bins), 3.0);
+    for (size_t k = 0; k < ring_pixels.size(); ++k)
+      if (residuals[k] > limit) sums.Add(ring_pixels[k], -1);
+    plane = sums.Solve();
   }
   const double plane_a = plane.a, plane_b = plane.b, plane_c = plane.c;
 
