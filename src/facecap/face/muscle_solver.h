@@ -62,6 +62,10 @@ struct MuscleSolverMarkers {
   std::optional<BoundedLeastSquaresWeights> anchored_weights;  // When `weights` lacks rank.
   std::vector<double> standard_error_per_mm;                   // As MuscleSolve's.
   std::vector<bool> determined;
+  // Per marker, seen or not: the standard error of the fitted displacement M_i c, the root of
+  // trace(M_i N^-1 M_i^T) with N the normal matrix above (mm per mm of isotropic marker noise):
+  // how well the seen markers place a hidden one through the muscles.
+  std::vector<double> marker_standard_error_per_mm;
 };
 
 class MuscleSolver {

@@ -181,6 +181,45 @@ TEST(MuscleSolver, ReportsTheStandardErrorsAndWhatTheSeenMarkersDoNotDetermine) 
   EXPECT_GE(determined, 10) << "the muscles the seen markers do tell stay determined";
 }
 
+// The fitted displacement of marker i, M_i c with c the least squares over the seen markers, has
+// covariance M_i P P^T M_i^T per unit of marker noise, P the pseudo-inverse of M over the seen
+// rows (the anchor rows' 0.01 mm aside): the standard error is |M_i P|_F, for hidden markers as
+// for seen ones.
+TEST(MuscleSolver, TheMarkerStandardErrorIsThatOfTheFittedDisplacement) {
+  std::mt19937 rng(13);
+  const Eigen::MatrixXd basis = FaceLikeBasis(rng);
+  const MuscleSolver solver(basis);
+  bool seen[50];
+  for (int i = 0; i < 50; ++i) seen[i] = i % 7 != 3;  // Hide a few markers of every muscle.
+  const MuscleSolverMarkers weighed = solver.Weigh(std::span<const bool>(seen, 50));
+  ASSERT_TRUE(
+      std::all_of(weighed.determined.begin(), weighed.determined.end(), [](bool d) { return d; }));
+  Eigen::MatrixXd seen_basis = basis;
+  for (int i = 0; i < 50; ++i) {
+    if (!seen[i]) seen_basis.middleRows<3>(3 * i).setZero();
+  }
+  const Eigen::MatrixXd pseudo_inverse =
+      seen_basis.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV)
+          .solve(Eigen::MatrixXd::Identity(basis.rows(), basis.rows()));
+  ASSERT_EQ(weighed.marker_standard_error_per_mm.size(), 50u);
+  int hidden_checked = 0;
+  for (int i = 0; i < 50; ++i) {
+    const double expected = (basis.middleRows<3>(3 * i) * pseudo_inverse).norm();
+    EXPECT_NEAR(weighed.marker_standard_error_per_mm[i], expected, 1e-5 * std::max(1.0, expected))
+        << "marker " << i;
+    hidden_checked += !seen[i] && expected > 0 ? 1 : 0;
+  }
+  EXPECT_GT(hidden_checked, 3);
+
+  // A hidden marker that only undetermined muscles move is not placed at all.
+  bool own[50];
+  for (int i = 0; i < 50; ++i) own[i] = basis.block<3, 1>(3 * i, 2).isZero();
+  const MuscleSolverMarkers without = solver.Weigh(std::span<const bool>(own, 50));
+  for (int i = 0; i < 50; ++i) {
+    if (!own[i]) EXPECT_GT(without.marker_standard_error_per_mm[i], 50.0) << "marker " << i;
+  }
+}
+
 TEST(MuscleSolver, RejectsBadInput) {
   EXPECT_THROW(MuscleSolver(Eigen::MatrixXd::Identity(4, 4)), Error);  // Not 3 rows per marker.
   MuscleSolverOptions options;

@@ -149,6 +149,7 @@ ExpressionFrame ExpressionSolver::Solve(std::span<const Eigen::Vector3d> displac
       if (!result->solve.ok()) return -1;
       model = solver_.solver().design() * result->solve.contractions;
     }
+    result->fitted_displacement_mm = model;
     int worst = -1;
     double worst_residual = options_.outlier_residual_mm;
     for (int m = 0; m < markers; ++m) {

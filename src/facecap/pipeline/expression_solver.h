@@ -65,6 +65,9 @@ struct ExpressionFrame {
   // h(c) = sequential(c) - neutral - M c, 3 per marker (kSequential; else empty).
   std::shared_ptr<const MuscleSolverMarkers> weighed;
   Eigen::VectorXd departure_mm;
+  // The fitted face's displacement of every marker, seen or not, 3 per marker (mm, face frame):
+  // where the tracker expects the markers it lost (Tracker::SetFittedDisplacements).
+  Eigen::VectorXd fitted_displacement_mm;
   // ContractionNames order: muscles, mouth_open, eyelid_left, eyelid_right. NaN where unknown
   // (a failed solve; an eye whose lids are not both tracked).
   Eigen::VectorXd contractions;

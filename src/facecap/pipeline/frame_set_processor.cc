@@ -31,6 +31,9 @@ void PipelineOptions::Check() const {
   if (min_paired_area_px < 0) {
     throw BadInput("pipeline options: min_paired_area_px", "must be >= 0");
   }
+  if (!(max_fitted_standard_error >= 0)) {
+    throw BadInput("pipeline options: max_fitted_standard_error", "must be >= 0");
+  }
 }
 
 FrameSetProcessor::FrameSetProcessor(const Rig& rig, const FaceModel& model,
@@ -188,7 +191,17 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
         solver_.Solve(displacements, std::span<const bool>(seen.get(), markers), ratios,
                       previous_expression_ ? &*previous_expression_ : nullptr);
     result.solved = result.expression.solve.ok();
-    if (result.solved) previous_expression_ = result.expression;
+    if (result.solved) {
+      previous_expression_ = result.expression;
+      std::vector<std::optional<Eigen::Vector3d>> fitted(markers);
+      for (int m = 0; m < markers; ++m) {
+        if (result.expression.weighed->marker_standard_error_per_mm[m] <=
+            options_.max_fitted_standard_error) {
+          fitted[m] = result.expression.fitted_displacement_mm.segment<3>(3 * m);
+        }
+      }
+      tracker_.SetFittedDisplacements(frame, std::move(fitted));
+    }
     times_.solve_s += SecondsSince(start);
   }
   return result;

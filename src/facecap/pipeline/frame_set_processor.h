@@ -52,6 +52,15 @@ struct PipelineOptions {
   // A marker measured by a 3-D point of two views one of which is a detection of fewer pixels
   // is left out of the muscle solve (weak_pair_markers.h).
   int min_paired_area_px = 12;
+  // The face fitted to a frame's markers places the markers it did not see for the tracker's
+  // next prediction (Tracker::SetFittedDisplacements) where its standard error there is at most
+  // this (mm per mm of marker noise, MuscleSolverMarkers::marker_standard_error_per_mm): where
+  // the seen markers determine the muscles that move it. Measured on the standard take, the
+  // prediction of a marker lost in the last frame is 0.42 mm from the truth (median; 1.44 mm at
+  // the 90th percentile) so placed with an error under 3.2, against 1.68 (13.1) mm from its
+  // neighbours' motion; with an error above 10, 4-9 mm against 1.1-1.2. Infinite: every marker,
+  // 0: none (the neighbours' motion for all).
+  double max_fitted_standard_error = 3.0;
   // Examine windows around the tracker's predictions when it has them (NOTES.md 7); false:
   // the whole images every frame (the baseline of the benchmark).
   bool window_mode = true;

@@ -163,10 +163,28 @@ Tracker::Prediction Tracker::Predict(int frame) const {
     prediction.displacement_in_face[m] =
         EstimateVectorMotion<Eigen::Vector3d>(displacements, options_.motion).Predict(horizon_s);
   }
-  // A marker not seen in the last labelled frame: its last displacement, plus the mean motion of
-  // its neighbours since then.
+  // A marker not seen in the last labelled frame: where the face model fitted to the markers
+  // seen put it, by Eq. 2 over the run's fitted faces. The muscles move a hidden marker with the
+  // skin around it as the seen markers show, where the mean motion of its neighbours does not:
+  // a mouth corner moves unlike the lips, the chin and the fold around it while the mouth talks,
+  // and that mean put it 10 mm off, by its neighbour's point (stress take). Without fitted
+  // faces: its last displacement, plus the mean motion of its neighbours since then.
+  std::vector<char> fitted(layout_.size(), 0);
   for (int m = 0; m < layout_.size(); ++m) {
     if (seen[m]) continue;
+    displacements.clear();
+    for (int k = size - 1; k >= size - run && !history_[k].fitted_displacement_in_face.empty() &&
+                           history_[k].fitted_displacement_in_face[m];
+         --k) {
+      displacements.insert(displacements.begin(), *history_[k].fitted_displacement_in_face[m]);
+    }
+    if (displacements.empty()) continue;
+    fitted[m] = 1;
+    prediction.displacement_in_face[m] =
+        EstimateVectorMotion<Eigen::Vector3d>(displacements, options_.motion).Predict(horizon_s);
+  }
+  for (int m = 0; m < layout_.size(); ++m) {
+    if (seen[m] || fitted[m]) continue;
     Eigen::Vector3d neighbour_motion = Eigen::Vector3d::Zero();
     int count = 0;
     for (size_t k = 0; k < neighbours_[m].size(); ++k) {
@@ -473,15 +491,28 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     return Eigen::Vector3d(neutral_in_face_[m] + prediction.displacement_in_face[m]);
   };
   // Unmatched points within the candidate radius of any of `lost` markers' predictions, nearest
-  // first, at most max_candidates.
+  // first, at most max_candidates; but not a point nearer the prediction of another marker
+  // without a point: that is the other marker's, which the group search below may give it (the
+  // largest-perimeter hexagon otherwise takes the nasolabial fold's point, outside the mouth, as
+  // the mouth's corner).
   const auto candidates_near = [&](const std::vector<int>& lost, double radius_mm) {
+    std::vector<int> others;
+    for (int m = 0; m < markers; ++m) {
+      if (point_of_marker[m] < 0 && std::find(lost.begin(), lost.end(), m) == lost.end()) {
+        others.push_back(m);
+      }
+    }
     std::vector<std::pair<double, int>> near;
     for (int p = 0; p < points; ++p) {
       if (taken[p]) continue;
       const Eigen::Vector3d in_face = face_from_rig * points_in_rig[p];
       double nearest = radius_mm;
       for (const int m : lost) nearest = std::min(nearest, (in_face - expected_in_face(m)).norm());
-      if (nearest < radius_mm) near.push_back({nearest, p});
+      if (nearest >= radius_mm) continue;
+      const bool nearer_another = std::any_of(others.begin(), others.end(), [&](int m) {
+        return (in_face - expected_in_face(m)).norm() < nearest;
+      });
+      if (!nearer_another) near.push_back({nearest, p});
     }
     std::sort(near.begin(), near.end());
     if (static_cast<int>(near.size()) > options_.recovery.max_candidates) {
@@ -783,6 +814,17 @@ void Tracker::Commit(const TrackedFrame& result) {
   history_.push_back(std::move(good));
   if (history_.size() > 3) history_.pop_front();
   last_case_ = result.tracking_case;
+}
+
+void Tracker::SetFittedDisplacements(
+    int frame, std::vector<std::optional<Eigen::Vector3d>> displacement_in_face) {
+  if (static_cast<int>(displacement_in_face.size()) != layout_.size()) {
+    throw BadInput("tracker: fitted displacements of frame " + std::to_string(frame),
+                   std::to_string(displacement_in_face.size()) + " markers, the template has " +
+                       std::to_string(layout_.size()));
+  }
+  if (history_.empty() || history_.back().frame != frame || frame != last_frame_) return;
+  history_.back().fitted_displacement_in_face = std::move(displacement_in_face);
 }
 
 TrackerPrediction Tracker::PredictNext() const {

@@ -247,6 +247,14 @@ class Tracker {
 
   TrackerPrediction PredictNext() const;
 
+  // The face model's displacement of every marker (template order, face frame), fitted to the
+  // markers of `frame`, the last committed one (the expression solve of paper section 5). From
+  // then on a marker that frame did not see is predicted where the fitted faces put it (Eq. 2
+  // over them) instead of from its neighbours' motion. Ignored unless `frame` is the last
+  // labelled frame. Throws facecap::Error (kBadInput) for a wrong marker count.
+  void SetFittedDisplacements(int frame,
+                              std::vector<std::optional<Eigen::Vector3d>> displacement_in_face);
+
   // A labelled frame from Evaluate re-expressed under a better head pose (the pose refined in
   // the images): the pose, every marker's displacement and the distractors follow it.
   void Repose(const Rigid3& rig_from_face, TrackedFrame* frame) const;
@@ -264,6 +272,8 @@ class Tracker {
     int frame = 0;
     Rigid3 rig_from_face;
     std::vector<std::optional<Eigen::Vector3d>> displacement_in_face;
+    // The fitted face's, of every marker (SetFittedDisplacements); empty when not given.
+    std::vector<std::optional<Eigen::Vector3d>> fitted_displacement_in_face;
   };
   struct Prediction {
     Rigid3 rig_from_face;
@@ -286,7 +296,8 @@ class Tracker {
   std::optional<std::array<int, 6>> mouth_;
   PolygonOrientation mouth_orientation_ = PolygonOrientation::kAny;
   // Per marker, its nearest markers on the neutral face, and their displacements in the frame
-  // it was last seen: a lost marker is predicted to move as its neighbours have moved since.
+  // it was last seen: without fitted faces, a lost marker is predicted to move as its
+  // neighbours have moved since.
   std::vector<std::vector<int>> neighbours_;
   std::vector<std::vector<std::optional<Eigen::Vector3d>>> neighbour_displacement_when_seen_;
 

@@ -276,6 +276,47 @@ TEST(TrackerTest, AMarkerHiddenInTheLastFrameIsSearchedForWider) {
   EXPECT_EQ(tracker.PredictNext().search_radius_mm[kHidden], 4.0);
 }
 
+// A mouth corner hidden from frame 10 moves 6 mm out while hidden, its neighbours still: the
+// mean motion of its neighbours leaves its prediction where it was hidden, the face fitted to the
+// markers seen (here the truth, as an exact fit gives it) puts it where it is.
+TEST(TrackerTest, AHiddenMarkerIsPredictedWhereTheFittedFacePutsIt) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  const int corner = layout.IndexOf("mouth_corner_left");
+  TakeScript script;
+  script.rig_from_face = SmoothPose;
+  script.hidden = [=](int m, int f) { return m == corner && f >= 10; };
+  script.extra_displacement = [=](int m, int f) -> Eigen::Vector3d {
+    if (m != corner) return Eigen::Vector3d::Zero();
+    return Eigen::Vector3d(6, 0, 0) * std::clamp((f - 10) / 6.0, 0.0, 1.0);
+  };
+  Tracker fitted(layout, Options()), unfitted(layout, Options());
+  for (int f = 0; f < 20; ++f) {
+    const ScriptedFrame truth = MakeScriptedFrame(layout, script, f);
+    ASSERT_TRUE(fitted.Track(f, f / kFps, truth.points_in_rig).labelled) << f;
+    ASSERT_TRUE(unfitted.Track(f, f / kFps, truth.points_in_rig).labelled) << f;
+    const Rigid3 face_from_rig = truth.rig_from_face.Inverse();
+    std::vector<std::optional<Eigen::Vector3d>> displacement_in_face(layout.size());
+    for (int m = 0; m < layout.size(); ++m) {
+      displacement_in_face[m] = face_from_rig * truth.truth_in_rig[m] - fitted.neutral_in_face()[m];
+    }
+    fitted.SetFittedDisplacements(f, displacement_in_face);
+    // Not the last frame: ignored.
+    unfitted.SetFittedDisplacements(f - 1, displacement_in_face);
+  }
+  const ScriptedFrame next = MakeScriptedFrame(layout, script, 20);
+  EXPECT_LT((fitted.PredictNext().positions_in_rig[corner] - next.truth_in_rig[corner]).norm(),
+            0.2);
+  EXPECT_GT((unfitted.PredictNext().positions_in_rig[corner] - next.truth_in_rig[corner]).norm(),
+            5.0);
+  // A marker seen in the last frame keeps its own motion.
+  const int cheek = layout.IndexOf("cheek_middle_left");
+  EXPECT_LT((fitted.PredictNext().positions_in_rig[cheek] -
+             unfitted.PredictNext().positions_in_rig[cheek])
+                .norm(),
+            1e-9);
+  EXPECT_THROW(fitted.SetFittedDisplacements(19, {}), Error);
+}
+
 // A scripted 300-frame take: head rotations up to 35 degrees, 60 mm translations, a fast turn
 // at 250 deg/s, talking, smiling, brows and blinks, 0.1 mm noise, markers hidden for 5-20
 // frames, spurious points.
