@@ -248,9 +248,10 @@ class Tracker {
   TrackerPrediction PredictNext() const;
 
   // The face model's displacement of every marker (template order, face frame), fitted to the
-  // markers of `frame`, the last committed one (the expression solve of paper section 5). From
-  // then on a marker that frame did not see is predicted where the fitted faces put it (Eq. 2
-  // over them) instead of from its neighbours' motion. Ignored unless `frame` is the last
+  // markers of `frame`, the last committed one (the expression solve of paper section 5);
+  // nullopt where the fit does not place a marker. From then on a marker that frame did not see
+  // is predicted where the fitted faces put it (Eq. 2 over them) instead of from its
+  // neighbours' motion. Ignored unless `frame` is the last
   // labelled frame. Throws facecap::Error (kBadInput) for a wrong marker count.
   void SetFittedDisplacements(int frame,
                               std::vector<std::optional<Eigen::Vector3d>> displacement_in_face);

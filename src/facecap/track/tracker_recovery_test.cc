@@ -107,6 +107,37 @@ TEST(TrackerRecoveryTest, ALipThatJumpsPastThePredictionIsRecoveredByTheHexagon)
   EXPECT_EQ(tracker.summary().recoveries.at("mouth"), 1);
 }
 
+// In frame 10 the lower lip drops 7 mm, the mouth corner is hidden, and the nasolabial fold beside
+// it moves 5 mm towards it: the fold's point lies within the recovery's 9 mm of the corner's
+// prediction, but nearer the fold's own. The hexagon does not take it for the corner; without a
+// point for the corner there is no hexagon, and the lips stay missing rather than wrong.
+TEST(TrackerRecoveryTest, APointNearerALostNeighboursPredictionIsNotTheHexagons) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  const std::array<int, 6> hexagon = *layout.MouthHexagon();
+  const int corner = layout.IndexOf("mouth_corner_left");
+  const int fold = layout.IndexOf("nasolabial_lower_left");
+  const Eigen::Vector3d towards_corner =
+      (layout.markers[corner].neutral_in_face - layout.markers[fold].neutral_in_face).normalized();
+  Scenario scenario;
+  scenario.script.rig_from_face = SlowTurn;
+  scenario.script.noise_mm = 0.05;
+  scenario.script.hidden = [=](int m, int f) { return m == corner && f == 10; };
+  scenario.script.extra_displacement = [=](int m, int f) {
+    if (f == 10 && (m == hexagon[3] || m == hexagon[4])) return Eigen::Vector3d(0, -7, 0);
+    if (f == 10 && m == fold) return Eigen::Vector3d(5 * towards_corner);
+    return Eigen::Vector3d::Zero().eval();
+  };
+  Tracker tracker(layout);
+  const auto [frame, truth] = RunScenario(tracker, scenario, 10);
+  EXPECT_FALSE(frame.mouth_recovered);
+  for (size_t m = 0; m < frame.markers.size(); ++m) {
+    if (frame.markers[m].point >= 0) {
+      EXPECT_EQ(truth.marker_of_point[frame.markers[m].point], static_cast<int>(m)) << m;
+    }
+  }
+  EXPECT_FALSE(frame.markers[corner].valid());
+}
+
 TEST(TrackerRecoveryTest, AMissingLidWithoutACandidateIsReportedMissingNotInvented) {
   const MarkerTemplate layout = MakeTestTemplate();
   const int upper = layout.IndexOf("eye_right_upper");
