@@ -103,6 +103,19 @@ double ExpressionSolver::EyelidClosure(int eye, double ratio) const {
   return 1.0;
 }
 
+std::vector<int> MarkersFarFromTheFit(const ExpressionFrame& frame,
+                                      std::span<const Eigen::Vector3d> displacement_in_face,
+                                      double residual_mm) {
+  std::vector<int> far;
+  for (const int m : frame.outlier_markers) {
+    if ((frame.fitted_displacement_mm.segment<3>(3 * m) - displacement_in_face[m]).norm() >
+        residual_mm) {
+      far.push_back(m);
+    }
+  }
+  return far;
+}
+
 ExpressionFrame ExpressionSolver::Solve(std::span<const Eigen::Vector3d> displacement_in_face,
                                         std::span<const bool> marker_seen,
                                         const std::array<std::optional<double>, 2>& eye_ratios,
@@ -165,9 +178,10 @@ ExpressionFrame ExpressionSolver::Solve(std::span<const Eigen::Vector3d> displac
   if (worst >= 0 && options_.max_outlier_markers > 0) {
     const std::vector<bool> all_seen(seen.get(), seen.get() + markers);
     ExpressionFrame reduced;
-    while (worst >= 0 && reduced.outlier_markers < options_.max_outlier_markers) {
+    while (worst >= 0 &&
+           static_cast<int>(reduced.outlier_markers.size()) < options_.max_outlier_markers) {
       seen[worst] = false;
-      ++reduced.outlier_markers;
+      reduced.outlier_markers.push_back(worst);
       worst = fit(&reduced);
     }
     if (worst < 0 && reduced.solve.ok()) {

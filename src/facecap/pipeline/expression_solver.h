@@ -59,7 +59,8 @@ struct ExpressionFrame {
   // fitted; kkt_residual that of the last linear solve.
   MuscleSolve solve;
   int sequential_steps = 0;  // Linear solves after the first (kSequential), in the last fit.
-  int outlier_markers = 0;   // Seen markers left out by outlier_residual_mm.
+  // Seen markers left out by outlier_residual_mm, the worst first.
+  std::vector<int> outlier_markers;
   // What the next frame's solve starts from: the weighing of the markers fitted (reused when it
   // fits the same ones), and the fitted face's departure from Eq. 3's linear model,
   // h(c) = sequential(c) - neutral - M c, 3 per marker (kSequential; else empty).
@@ -72,6 +73,13 @@ struct ExpressionFrame {
   // (a failed solve; an eye whose lids are not both tracked).
   Eigen::VectorXd contractions;
 };
+
+// The markers the fit of `frame` left out (outlier_markers) that it misses by more than
+// `residual_mm`, given the displacements it was fitted to: while the fit explains every other
+// marker, such a marker most likely holds another marker's point.
+std::vector<int> MarkersFarFromTheFit(const ExpressionFrame& frame,
+                                      std::span<const Eigen::Vector3d> displacement_in_face,
+                                      double residual_mm);
 
 class ExpressionSolver {
  public:

@@ -201,7 +201,10 @@ TEST_F(ExpressionSolverTest, LeavesOutAMarkerTheFaceCannotExplain) {
   const ExpressionFrame fit =
       ExpressionSolver(*model_).Solve(displacements, {seen.get(), size_t(markers)}, {});
   ASSERT_TRUE(fit.solve.ok());
-  EXPECT_EQ(fit.outlier_markers, 1);
+  EXPECT_EQ(fit.outlier_markers, std::vector<int>{misplaced});
+  // 4.1 mm off the fitted face, which explains the rest.
+  EXPECT_EQ(MarkersFarFromTheFit(fit, displacements, 4.0), std::vector<int>{misplaced});
+  EXPECT_TRUE(MarkersFarFromTheFit(fit, displacements, 4.2).empty());
   EXPECT_EQ(fit.solve.markers_seen, markers - 4 - 1) << "the four lids and the misplaced marker";
   EXPECT_LT((fit.solve.contractions - truth.head(n)).cwiseAbs().maxCoeff(), 1e-3);
 
@@ -210,7 +213,7 @@ TEST_F(ExpressionSolverTest, LeavesOutAMarkerTheFaceCannotExplain) {
   const ExpressionFrame pulled =
       ExpressionSolver(*model_, keep_all).Solve(displacements, {seen.get(), size_t(markers)}, {});
   ASSERT_TRUE(pulled.solve.ok());
-  EXPECT_EQ(pulled.outlier_markers, 0);
+  EXPECT_TRUE(pulled.outlier_markers.empty());
   EXPECT_GT((pulled.solve.contractions - truth.head(n)).cwiseAbs().maxCoeff(), 0.05);
 }
 

@@ -31,6 +31,9 @@ void PipelineOptions::Check() const {
   if (min_paired_area_px < 0) {
     throw BadInput("pipeline options: min_paired_area_px", "must be >= 0");
   }
+  if (!(release_residual_mm > 0)) {
+    throw BadInput("pipeline options: release_residual_mm", "must be > 0");
+  }
   if (!(max_fitted_standard_error >= 0)) {
     throw BadInput("pipeline options: max_fitted_standard_error", "must be >= 0");
   }
@@ -168,9 +171,13 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
   start = Clock::now();
   RefineHeadPoseInImages(rig_, tracker_, reconstruction_, pixels_, used_by_points_,
                          options_.head_pose, &result.tracked);
-  tracker_.Commit(result.tracked);
   times_.track_s += SecondsSince(start);
 
+  // The muscle solve, before the frame is committed: a marker the fitted face misses by more
+  // than release_residual_mm while it explains every other marker most likely holds another
+  // marker's point (a mouth corner given the nasolabial fold's point follows it for frames). It
+  // is reported missing, and the tracker looks for it afresh.
+  std::vector<std::optional<Eigen::Vector3d>> fitted_displacements;
   if (result.tracked.labelled && !result.tracked.discarded) {
     start = Clock::now();
     const int markers = static_cast<int>(result.tracked.markers.size());
@@ -193,17 +200,27 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
     result.solved = result.expression.solve.ok();
     if (result.solved) {
       previous_expression_ = result.expression;
-      std::vector<std::optional<Eigen::Vector3d>> fitted(markers);
+      const Eigen::VectorXd& fitted = result.expression.fitted_displacement_mm;
+      fitted_displacements.resize(markers);
       for (int m = 0; m < markers; ++m) {
         if (result.expression.weighed->marker_standard_error_per_mm[m] <=
             options_.max_fitted_standard_error) {
-          fitted[m] = result.expression.fitted_displacement_mm.segment<3>(3 * m);
+          fitted_displacements[m] = fitted.segment<3>(3 * m);
         }
       }
-      tracker_.SetFittedDisplacements(frame, std::move(fitted));
+      for (const int m :
+           MarkersFarFromTheFit(result.expression, displacements, options_.release_residual_mm)) {
+        result.tracked.markers[m] = TrackedMarker{};
+      }
     }
     times_.solve_s += SecondsSince(start);
   }
+  start = Clock::now();
+  tracker_.Commit(result.tracked);
+  if (!fitted_displacements.empty()) {
+    tracker_.SetFittedDisplacements(frame, std::move(fitted_displacements));
+  }
+  times_.track_s += SecondsSince(start);
   return result;
 }
 

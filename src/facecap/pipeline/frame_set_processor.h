@@ -61,6 +61,12 @@ struct PipelineOptions {
   // neighbours' motion; with an error above 10, 4-9 mm against 1.1-1.2. Infinite: every marker,
   // 0: none (the neighbours' motion for all).
   double max_fitted_standard_error = 3.0;
+  // A marker the fitted face misses by more than this (mm), when it explains every other marker
+  // within the solver's outlier_residual_mm, is reported missing and sought afresh
+  // (MarkersFarFromTheFit). On stress seeds 1-5 the swapped samples went 27, 1, 0, 0, 0 -> 3, 0,
+  // 0, 0, 0 (a mouth corner that followed the fold's point for 40 frames) for at most 10 samples
+  // more reported missing per take; on the standard take 5 samples.
+  double release_residual_mm = 4.0;
   // Examine windows around the tracker's predictions when it has them (NOTES.md 7); false:
   // the whole images every frame (the baseline of the benchmark).
   bool window_mode = true;
