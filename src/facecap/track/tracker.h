@@ -31,9 +31,11 @@
 // occluded marker would otherwise cost every frame it is hidden in.
 //
 // Eq. 2 runs over the consecutive labelled frames since the last break: a frame that Case 2 or 3
-// served right after Case 1 broke the smooth motion the finite differences assume. A marker lost
-// for longer than that history is predicted to move as its neighbours on the face have moved since
-// it was last seen.
+// served right after Case 1 broke the smooth motion the finite differences assume. A marker not
+// seen in the last labelled frame is predicted where the face model fitted to the markers seen
+// puts it, where the pipeline gives such fits (SetFittedDisplacements: the muscle solve of each
+// frame, for the next); otherwise to move as its neighbours on the face have moved since it was
+// last seen.
 //
 // Identities never swap: every match is a one-to-one gated assignment, and a marker that is not
 // seen keeps its identity and is reported missing (never invented); it is matched again when a
