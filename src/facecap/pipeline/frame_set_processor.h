@@ -3,8 +3,10 @@
 // One frame-set through the per-frame stages of DESIGN.md's data flow: marker extraction per
 // camera (the whole image on the first frame and whenever the tracker asks, else windows around
 // the tracker's predictions, NOTES.md 7), reconstruction, tracking (labels, pose, the three cases,
-// recovery) and the expression solve. `facecap track` feeds it decoded videos, `facecap bench`
-// in-memory frames.
+// recovery) and the expression solve. The solve also checks the tracking: a marker the fitted
+// face cannot explain while it explains the rest is reported missing before the frame is
+// committed, and the fitted face places the markers the frame did not see for the tracker's next
+// prediction. `facecap track` feeds it decoded videos, `facecap bench` in-memory frames.
 
 #include <Eigen/Core>
 #include <memory>
