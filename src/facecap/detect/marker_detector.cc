@@ -213,7 +213,7 @@ struct MarkerDetector::Scratch {
 
   // Bit masks over a measured region's patch (MeasureComponent).
   std::vector<RingPixel> ring_pixels;
-  std::vector<double> residuals, residuals_sorted;
+  std::vector<double> residuals;
   std::vector<int> bins;
   std::vector<uint64_t> mask_self, mask_other, mask_grown, mask_outer, mask_near_other, mask_tmp;
   // Window mode: every region measured in this call, by key (nullopt: rejected).
@@ -796,19 +796,15 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
     }
   }
   if (ring_pixels.empty()) return false;
-  Plane plane = sums.Solve();
-  {
-    std::vector<double>& residuals = s.residuals;
-    residuals.clear();
-    for (const RingPixel& p : ring_pixels)
-      residuals.push_back(std::abs(p.value - plane.At(p.u, p.v)));
-    s.residuals_sorted.assign(residuals.begin(), residuals.end());
-    // 1.4826 x the median absolute residual: the standard deviation of Gaussian noise.
-    const double limit = std::max(3.0 * 1.4826 * MiddleElement(s.residuals_sorted, s.bins), 3.0);
-    for (size_t k = 0; k < ring_pixels.size(); ++k)
-      if (residuals[k] > limit) sums.Add(ring_pixels[k], -1);
-    plane = sums.Solve();
-  }
+  const Plane first = sums.Solve();
+  const auto residual = [&](const RingPixel& p) { return std::abs(p.value - first.At(p.u, p.v)); };
+  s.residuals.clear();
+  for (const RingPixel& p : ring_pixels) s.residuals.push_back(residual(p));
+  // 1.4826 x the median absolute residual: the standard deviation of Gaussian noise.
+  const double limit = std::max(3.0 * 1.4826 * MiddleElement(s.residuals, s.bins), 3.0);
+  for (const RingPixel& p : ring_pixels)
+    if (residual(p) > limit) sums.Add(p, -1);
+  const Plane plane = sums.Solve();
   const double plane_a = plane.a, plane_b = plane.b, plane_c = plane.c;
 
   // Intensity-weighted centroid over the grown region, background removed (paper 3.2). A

@@ -169,7 +169,6 @@ Tracker::Prediction Tracker::Predict(int frame) const {
   // a mouth corner moves unlike the lips, the chin and the fold around it while the mouth talks,
   // and that mean put it 10 mm off, by its neighbour's point (stress take). Without fitted
   // faces: its last displacement, plus the mean motion of its neighbours since then.
-  std::vector<char> fitted(layout_.size(), 0);
   for (int m = 0; m < layout_.size(); ++m) {
     if (seen[m]) continue;
     displacements.clear();
@@ -178,13 +177,11 @@ Tracker::Prediction Tracker::Predict(int frame) const {
          --k) {
       displacements.insert(displacements.begin(), *history_[k].fitted_displacement_in_face[m]);
     }
-    if (displacements.empty()) continue;
-    fitted[m] = 1;
-    prediction.displacement_in_face[m] =
-        EstimateVectorMotion<Eigen::Vector3d>(displacements, options_.motion).Predict(horizon_s);
-  }
-  for (int m = 0; m < layout_.size(); ++m) {
-    if (seen[m] || fitted[m]) continue;
+    if (!displacements.empty()) {
+      prediction.displacement_in_face[m] =
+          EstimateVectorMotion<Eigen::Vector3d>(displacements, options_.motion).Predict(horizon_s);
+      continue;
+    }
     Eigen::Vector3d neighbour_motion = Eigen::Vector3d::Zero();
     int count = 0;
     for (size_t k = 0; k < neighbours_[m].size(); ++k) {
