@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <map>
 #include <ostream>
+#include <set>
 #include <sstream>
 
 #include "facecap/face/marker_layout.h"
@@ -195,11 +196,97 @@ nlohmann::ordered_json EvaluateEyes(const CsvTable& result, const CsvTable& trut
           {"agreement_where_known_percent", known == 0 ? 0.0 : 100.0 * agree / known}};
 }
 
+// Re-acquisition (issue 8): a marker comes back into view when it is seen by two or more
+// cameras (truth/visibility.csv) after at least one frame seen by fewer, having been seen by two
+// before. It is re-acquired within the window when the result labels it right (within the label
+// tolerance of its truth) in one of the window's first frames of that return; a return seen for
+// fewer frames than the window has only those. A frame the result discarded labels nothing.
+nlohmann::ordered_json EvaluateReacquisition(const CsvTable& result, const CsvTable& truth_markers,
+                                             const CsvTable& visibility,
+                                             const EvaluationOptions& options) {
+  std::map<std::pair<int64_t, std::string>, Eigen::Vector3d> truth_at;
+  {
+    const int f = truth_markers.Column("frame"), m = truth_markers.Column("marker");
+    const int x = truth_markers.Column("x_mm"), y = truth_markers.Column("y_mm"),
+              z = truth_markers.Column("z_mm");
+    for (size_t r = 0; r < truth_markers.rows.size(); ++r) {
+      truth_at[{truth_markers.Integer(r, f), truth_markers.Text(r, m)}] = Eigen::Vector3d(
+          truth_markers.Number(r, x), truth_markers.Number(r, y), truth_markers.Number(r, z));
+    }
+  }
+  std::set<std::pair<int64_t, std::string>> labelled_right;
+  int64_t last_result_frame = -1;
+  {
+    const int f = result.Column("frame"), m = result.Column("marker");
+    const int x = result.Column("x_mm"), y = result.Column("y_mm"), z = result.Column("z_mm");
+    for (size_t r = 0; r < result.rows.size(); ++r) {
+      const std::pair<int64_t, std::string> key{result.Integer(r, f), result.Text(r, m)};
+      last_result_frame = std::max(last_result_frame, key.first);
+      const auto it = truth_at.find(key);
+      if (it == truth_at.end()) continue;
+      const Eigen::Vector3d p(result.Number(r, x), result.Number(r, y), result.Number(r, z));
+      if ((p - it->second).norm() <= options.label_tolerance_mm) labelled_right.insert(key);
+    }
+  }
+  // Views per marker and frame, over the frames the result covers.
+  std::map<std::string, std::map<int64_t, int>> views;
+  {
+    const int f = visibility.Column("frame"), m = visibility.Column("marker");
+    const int visible = visibility.Column("visible");
+    for (size_t r = 0; r < visibility.rows.size(); ++r) {
+      const int64_t frame = visibility.Integer(r, f);
+      if (frame > last_result_frame) continue;
+      int& count = views[visibility.Text(r, m)][frame];
+      count += visibility.Integer(r, visible) != 0 ? 1 : 0;
+    }
+  }
+  const int window = options.reacquisition_window_frames;
+  int64_t returns = 0, within = 0, later = 0, not_while_seen = 0, max_delay = 0;
+  std::map<std::string, int64_t> missed_markers;
+  for (const auto& [name, by_frame] : views) {
+    bool seen_before = false, away = false;
+    for (auto it = by_frame.begin(); it != by_frame.end(); ++it) {
+      const bool seen = it->second >= 2;
+      if (seen && away) {
+        ++returns;
+        // The first frame of this return, while it lasts, that labels the marker right.
+        int64_t delay = -1;
+        for (auto run = it; run != by_frame.end() && run->second >= 2; ++run) {
+          if (labelled_right.count({run->first, name}) != 0) {
+            delay = run->first - it->first;
+            break;
+          }
+        }
+        if (delay >= 0 && delay < window) {
+          ++within;
+          max_delay = std::max(max_delay, delay);
+        } else {
+          ++(delay >= 0 ? later : not_while_seen);
+          ++missed_markers[name];
+        }
+      }
+      away = !seen && (seen_before || away);
+      seen_before = seen_before || seen;
+    }
+  }
+  return {{"window_frames", window},
+          {"returns", returns},
+          {"within_window", within},
+          {"fraction", returns == 0 ? 1.0 : static_cast<double>(within) / returns},
+          {"max_delay_frames_within", max_delay},
+          {"later", later},
+          {"not_while_seen", not_while_seen},
+          {"missed_markers", missed_markers}};
+}
+
 }  // namespace
 
 void EvaluationOptions::Check() const {
   if (!(label_tolerance_mm > 0) || !std::isfinite(label_tolerance_mm)) {
     throw BadInput("evaluation options: label_tolerance_mm", "must be finite and > 0");
+  }
+  if (reacquisition_window_frames < 1) {
+    throw BadInput("evaluation options: reacquisition_window_frames", "must be at least 1");
   }
 }
 
@@ -225,6 +312,11 @@ nlohmann::ordered_json EvaluateResult(const fs::path& result_dir, const fs::path
         EvaluateMarkers(ReadCsv(result_dir / "markers.csv"), ReadCsv(truth_dir / "markers.csv"),
                         group_of, options, &labels);
     out["labels"] = labels;
+    if (fs::is_regular_file(truth_dir / "visibility.csv")) {
+      out["reacquisition"] = EvaluateReacquisition(ReadCsv(result_dir / "markers.csv"),
+                                                   ReadCsv(truth_dir / "markers.csv"),
+                                                   ReadCsv(truth_dir / "visibility.csv"), options);
+    }
   }
   if (BothHave(result_dir, truth_dir, "head_pose.csv")) {
     out["pose"] =
@@ -267,6 +359,16 @@ void PrintEvaluation(const nlohmann::ordered_json& evaluation, std::ostream& out
     row("accuracy (within " + number(labels["tolerance_mm"], 1) + " mm)",
         number(100.0 * labels["accuracy"].get<double>(), 2) + " %");
     row("identity swaps", std::to_string(labels["identity_swaps"].get<int64_t>()));
+  }
+  if (evaluation.contains("reacquisition")) {
+    const auto& back = evaluation["reacquisition"];
+    out << "re-acquisition (back in two or more views)\n";
+    row("within " + std::to_string(back["window_frames"].get<int>()) + " frames",
+        std::to_string(back["within_window"].get<int64_t>()) + " of " +
+            std::to_string(back["returns"].get<int64_t>()) + " (" +
+            number(100.0 * back["fraction"].get<double>(), 2) + " %)");
+    row("  later / not while seen", std::to_string(back["later"].get<int64_t>()) + " / " +
+                                        std::to_string(back["not_while_seen"].get<int64_t>()));
   }
   if (evaluation.contains("pose")) {
     const auto& pose = evaluation["pose"];

@@ -6,6 +6,9 @@
 //  markers  position error (mm): RMS, max, per layout group, over the result's samples;
 //  labels   a sample is right when within label_tolerance_mm of its own truth marker; an
 //           identity swap is a sample within the tolerance of another marker's truth instead;
+//  reacquisition  with truth/visibility.csv: each return of a marker into two or more views
+//           after a gap, and whether the result labels it right within
+//           reacquisition_window_frames of its return (issue 8: 3);
 //  pose     rotation error (deg, angle of R_result^T R_truth) and translation error (mm);
 //  muscles  RMS per contraction and over the muscles; mouth opening and eyelids apart;
 //  eyes     share of eye-frames whose status agrees with truth (an unknown eye disagrees), the
@@ -20,7 +23,9 @@ namespace facecap {
 
 struct EvaluationOptions {
   double label_tolerance_mm = 1.5;
-  void Check() const;  // Throws facecap::Error (kBadInput) unless the tolerance is > 0.
+  int reacquisition_window_frames = 3;
+  // Throws facecap::Error (kBadInput) unless the tolerance is > 0 and the window at least 1.
+  void Check() const;
 };
 
 // `layout_path`: a layout.yaml giving the markers' groups (empty: groups left out). Throws

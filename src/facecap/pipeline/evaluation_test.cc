@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "facecap/util/error.h"
@@ -95,6 +96,57 @@ TEST_F(EvaluationTest, EyeStatusAgreement) {
   EXPECT_DOUBLE_EQ(eyes["agreement_percent"].get<double>(), 50.0);
   EXPECT_EQ(eyes["unknown_eye_frames"].get<int64_t>(), 1);
   EXPECT_NEAR(eyes["agreement_where_known_percent"].get<double>(), 200.0 / 3.0, 1e-12);
+}
+
+TEST_F(EvaluationTest, ReacquisitionCountsReturnsIntoTwoViewsAndTheFirstRightLabel) {
+  // Frames 0-9, three cameras. Views per frame:
+  //   a: 2 2 2 1 1 2 2 2 2 2  back at 5, labelled right from 7 (delay 2);
+  //   b: 3 3 0 0 2 2 2 2 2 2  back at 4, labelled 3 mm off at 4-5, right at 8 only (delay 4);
+  //   c: 0 0 0 0 2 2 2 2 2 2  first seen at 4: an acquisition, not a return;
+  //   d: 2 2 2 2 0 2 0 0 0 0  back at 5 for that frame only, never labelled then.
+  const std::map<std::string, std::string> views = {
+      {"a", "2221122222"}, {"b", "3300222222"}, {"c", "0000222222"}, {"d", "2222020000"}};
+  std::ostringstream visibility, truth, result;
+  visibility << "frame,camera,marker,visible,visible_fraction,u_px,v_px,view_angle_deg\n";
+  truth << "frame,time_s,marker,x_mm,y_mm,z_mm\n";
+  result << "frame,time_s,marker,x_mm,y_mm,z_mm,status\n";
+  for (int f = 0; f < 10; ++f) {
+    int x = 0;
+    for (const auto& [name, counts] : views) {
+      for (int camera = 0; camera < 3; ++camera) {
+        visibility << f << ',' << camera << ',' << name << ',' << (camera < counts[f] - '0')
+                   << ",1,0,0,0\n";
+      }
+      truth << f << ",0," << name << ',' << x << ",0,800\n";
+      const bool seen = counts[f] >= '2';
+      const bool right = (name == "a" && seen && (f < 3 || f >= 7)) ||
+                         (name == "b" && (f < 2 || f == 8)) || (name == "d" && f < 4);
+      if (right) result << f << ",0," << name << ',' << x << ",0,800,measured\n";
+      if (name == "b" && (f == 4 || f == 5)) result << f << ",0,b," << x << ",3,800,measured\n";
+      x += 20;
+    }
+  }
+  Write("truth/visibility.csv", visibility.str());
+  Write("truth/markers.csv", truth.str());
+  Write("result/markers.csv", result.str());
+  const nlohmann::ordered_json back = Evaluate()["reacquisition"];
+  EXPECT_EQ(back["window_frames"], 3);
+  EXPECT_EQ(back["returns"], 3);
+  EXPECT_EQ(back["within_window"], 1);
+  EXPECT_EQ(back["max_delay_frames_within"], 2);
+  EXPECT_EQ(back["later"], 1);
+  EXPECT_EQ(back["not_while_seen"], 1);
+  EXPECT_NEAR(back["fraction"].get<double>(), 1.0 / 3.0, 1e-12);
+  EXPECT_EQ(back["missed_markers"], (nlohmann::ordered_json{{"b", 1}, {"d", 1}}));
+  // A window of two frames no longer holds a's return.
+  EvaluationOptions options;
+  options.reacquisition_window_frames = 2;
+  const nlohmann::ordered_json narrow =
+      EvaluateResult(root_ / "result", root_ / "truth", {}, options)["reacquisition"];
+  EXPECT_EQ(narrow["within_window"], 0);
+  EXPECT_EQ(narrow["later"], 2);
+  options.reacquisition_window_frames = 0;
+  EXPECT_THROW(EvaluateResult(root_ / "result", root_ / "truth", {}, options), Error);
 }
 
 TEST_F(EvaluationTest, NothingToCompareIsBadInput) {
