@@ -195,6 +195,9 @@ struct MarkerDetector::Scratch {
   // rect + 1, closed over rect (the closing of a pixel depends on the edges within 2 pixels of
   // it). All three with `stride` words a row.
   std::vector<uint64_t> edge, dilated, closed;
+  // With marker-side edges and no closing: the edges of either side over rect, whose enclosed
+  // background regions may be filled too (FillEnclosedByEitherSide).
+  std::vector<uint64_t> either;
   int stride = 0;
   std::vector<int16_t> smooth, diff;  // One row of the separable Sobel.
   std::vector<uint16_t> magnitude;    // One row of |gx| + |gy|.
@@ -208,6 +211,8 @@ struct MarkerDetector::Scratch {
   std::vector<int> bg_parent, bg_area, fg_parent, run_component;
   std::vector<uint8_t> bg_touches, bg_touches_any, bg_hole;
   std::vector<int> fg_to_filled, bg_sole_component;
+  std::vector<int64_t> hole_inside, hole_beside;
+  std::vector<int> hole_inside_count, hole_beside_count, hole_beside_marker_side;
   std::vector<int> root_component;
   std::vector<Component> components;
 
@@ -338,6 +343,8 @@ void ClosedEdgeMask(const cv::Mat& grey, const PixelRect& rect, int threshold, b
   EnsureRowBuffers(s, ew);
   std::vector<uint64_t>& edge_rows = close_gaps ? s.edge : s.closed;
   edge_rows.assign(static_cast<size_t>(stride) * eh, 0);
+  const bool either = side_sign != 0 && !close_gaps;
+  s.either.assign(either ? static_cast<size_t>(stride) * eh : 0, 0);
   // Edges where the Sobel is defined: 1 <= x <= width - 2, 1 <= y <= height - 2.
   const int xa = std::max(ex0, 1), xb = std::min(ex0 + ew, width - 1);
   if (xb > xa) {
@@ -349,6 +356,12 @@ void ClosedEdgeMask(const cv::Mat& grey, const PixelRect& rect, int threshold, b
                    bytes + (xa - ex0));
       std::memset(bytes + (xb - ex0), 0, computed - (xb - xa));
       PackRow(bytes, ew, edge_rows.data() + static_cast<size_t>(y - ey0) * stride, stride);
+      if (either) {
+        ThresholdRow(s.magnitude.data(), s.side.data(), computed, threshold, 0, 0,
+                     bytes + (xa - ex0));
+        std::memset(bytes + (xb - ex0), 0, computed - (xb - xa));
+        PackRow(bytes, ew, s.either.data() + static_cast<size_t>(y - ey0) * stride, stride);
+      }
     }
   }
   if (!close_gaps) return;
@@ -397,12 +410,13 @@ void ClosedEdgeMask(const cv::Mat& grey, const PixelRect& rect, int threshold, b
   }
 }
 
-// Interior fill and labelling over `rect`, from s.closed: background regions (4-connected) that
-// touch no side of the rect lying inside the image and hold at most max_area_px pixels are the
-// interiors of closed rings and join the foreground; the foreground is then labelled
-// (8-connected). Run-length throughout: the work grows with the number of runs, not of pixels.
-void FillAndLabel(const PixelRect& rect, int image_width, int image_height, int max_area_px,
-                  MarkerDetector::Scratch& s) {
+// The holes of a bit-row mask over `rect` (s.stride words a row): its background runs
+// (s.bg_runs, s.bg_row_begin), their regions (4-connected; s.bg_parent, s.bg_area) and whether
+// each run lies in a hole (s.bg_hole), a region that touches no side of the rect lying inside
+// the image and holds at most max_area_px pixels; also the mask's own runs (s.fg_runs,
+// s.fg_row_begin). Run-length throughout: the work grows with the number of runs, not of pixels.
+void FindHoles(const std::vector<uint64_t>& mask, const PixelRect& rect, int image_width,
+               int image_height, int max_area_px, MarkerDetector::Scratch& s) {
   const int w = rect.width(), h = rect.height();
   const bool left_inside = rect.x0 > 0, right_inside = rect.x1 < image_width;
   const bool top_inside = rect.y0 > 0, bottom_inside = rect.y1 < image_height;
@@ -411,7 +425,7 @@ void FillAndLabel(const PixelRect& rect, int image_width, int image_height, int 
   s.fg_row_begin.resize(h + 1);
   for (int j = 0; j < h; ++j) {
     s.fg_row_begin[j] = static_cast<int>(s.fg_runs.size());
-    ExtractRuns(s.closed.data() + static_cast<size_t>(j) * s.stride, w, s.fg_runs);
+    ExtractRuns(mask.data() + static_cast<size_t>(j) * s.stride, w, s.fg_runs);
   }
   s.fg_row_begin[h] = static_cast<int>(s.fg_runs.size());
 
@@ -473,6 +487,76 @@ void FillAndLabel(const PixelRect& rect, int image_width, int image_height, int 
     s.bg_hole[k] = s.bg_touches[root] == 0 && s.bg_area[root] <= max_area_px &&
                    s.bg_runs[k].x1 > s.bg_runs[k].x0;
   }
+}
+
+// Interiors of rings whose marker-side half is broken (NOTES.md 3.1-3.2, interior fill). Marker-
+// side edges keep the inner half of a marker's ring; where noise or blur breaks that half (a
+// pixel darker than its 3x3 mean inside the ring's band), the interior leaks through the gap
+// into the skin and is not filled, and the region is left as arcs of the ring: a stress take's
+// forehead marker split into two arcs 2 px either side of its centre. The whole ring (edges of
+// either side) stays closed there. So the background regions that the edges of either side
+// enclose join the marker-side mask as well, where they look like a marker's interior: brighter
+// (bright markers; darker for dark ones) than the edge pixels beside them in their rows, and with
+// at least half of those pixels marker-side edges. The eye's or the mouth's dark inside, and the
+// skin between a marker and a lid or a lip, fail one test or the other.
+void FillEnclosedByEitherSide(const cv::Mat& grey, const PixelRect& rect, int image_width,
+                              int image_height, int max_area_px, int side_sign,
+                              MarkerDetector::Scratch& s) {
+  if (s.either.empty()) return;
+  FindHoles(s.either, rect, image_width, image_height, max_area_px, s);
+  const int w = rect.width(), h = rect.height();
+  const int bg_count = static_cast<int>(s.bg_runs.size());
+  // Per hole (at its root): grey sums inside and of the pixels beside its runs, their counts,
+  // and how many of those are marker-side edges.
+  s.hole_inside.assign(bg_count, 0);
+  s.hole_beside.assign(bg_count, 0);
+  s.hole_inside_count.assign(bg_count, 0);
+  s.hole_beside_count.assign(bg_count, 0);
+  s.hole_beside_marker_side.assign(bg_count, 0);
+  for (int j = 0; j < h; ++j) {
+    const uint8_t* pixels = grey.ptr<uint8_t>(rect.y0 + j) + rect.x0;
+    const uint64_t* marker_side = s.closed.data() + static_cast<size_t>(j) * s.stride;
+    for (int k = s.bg_row_begin[j]; k < s.bg_row_begin[j + 1]; ++k) {
+      if (!s.bg_hole[k]) continue;
+      const Run& run = s.bg_runs[k];
+      const int root = FindRoot(s.bg_parent, k);
+      int64_t sum = 0;
+      for (int x = run.x0; x < run.x1; ++x) sum += pixels[x];
+      s.hole_inside[root] += sum;
+      s.hole_inside_count[root] += run.x1 - run.x0;
+      for (const int x : {run.x0 - 1, run.x1}) {
+        if (x < 0 || x >= w) continue;  // The image's side: nothing beside the run there.
+        s.hole_beside[root] += pixels[x];
+        ++s.hole_beside_count[root];
+        s.hole_beside_marker_side[root] += static_cast<int>((marker_side[x >> 6] >> (x & 63)) & 1);
+      }
+    }
+  }
+  for (int j = 0; j < h; ++j) {
+    uint64_t* marker_side = s.closed.data() + static_cast<size_t>(j) * s.stride;
+    for (int k = s.bg_row_begin[j]; k < s.bg_row_begin[j + 1]; ++k) {
+      if (!s.bg_hole[k]) continue;
+      const int root = FindRoot(s.bg_parent, k);
+      const int beside = s.hole_beside_count[root];
+      if (beside == 0 || 2 * s.hole_beside_marker_side[root] < beside) continue;
+      // sign x (mean inside - mean beside) > 0, in integers.
+      const int64_t lift =
+          s.hole_inside[root] * beside - s.hole_beside[root] * s.hole_inside_count[root];
+      if (side_sign * lift > 0) SetBits(marker_side, s.bg_runs[k].x0, s.bg_runs[k].x1);
+    }
+  }
+}
+
+// Interior fill and labelling over `rect`, from s.closed: the interiors enclosed by edges of
+// either side (FillEnclosedByEitherSide), then the holes of the mask, are the interiors of
+// closed rings and join the foreground; the foreground is then labelled (8-connected).
+void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, int image_height,
+                  int max_area_px, int side_sign, MarkerDetector::Scratch& s) {
+  FillEnclosedByEitherSide(grey, rect, image_width, image_height, max_area_px, side_sign, s);
+  FindHoles(s.closed, rect, image_width, image_height, max_area_px, s);
+  const int w = rect.width(), h = rect.height();
+  const bool left_inside = rect.x0 > 0, right_inside = rect.x1 < image_width;
+  const bool top_inside = rect.y0 > 0, bottom_inside = rect.y1 < image_height;
 
   // Filled runs: foreground runs joined across the holes between them.
   s.filled_runs.clear();
@@ -562,6 +646,7 @@ void FillAndLabel(const PixelRect& rect, int image_width, int image_height, int 
   // A background region enclosed in the rect, too large to fill, with one region on its left
   // and right in every row, lies inside that region's ring: whole, that region is too large.
   constexpr int kNone = -1, kSeveral = -2;
+  const int bg_count = static_cast<int>(s.bg_runs.size());
   s.bg_sole_component.assign(bg_count, kNone);
   for (int j = 0; j < h; ++j) {
     const int fg_begin = s.fg_row_begin[j], n = s.fg_row_begin[j + 1] - fg_begin;
@@ -961,7 +1046,7 @@ MarkerDetectionResult MarkerDetector::Detect(const cv::Mat& image) {
                                   : AutomaticThreshold(grey, {whole}, options_, s);
   ClosedEdgeMask(grey, whole, result.gradient_threshold, options_.close_gaps,
                  EdgeSideSign(options_), EdgeSideMargin(options_), s);
-  FillAndLabel(whole, grey.cols, grey.rows, options_.max_area_px, s);
+  FillAndLabel(grey, whole, grey.cols, grey.rows, options_.max_area_px, EdgeSideSign(options_), s);
   result.components = static_cast<int>(s.components.size());
   for (int c = 0; c < result.components; ++c) {
     const Component& component = s.components[c];
@@ -1073,7 +1158,7 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
     while (true) {
       ClosedEdgeMask(grey, rect, result.gradient_threshold, options_.close_gaps,
                      EdgeSideSign(options_), EdgeSideMargin(options_), s);
-      FillAndLabel(rect, width, height, options_.max_area_px, s);
+      FillAndLabel(grey, rect, width, height, options_.max_area_px, EdgeSideSign(options_), s);
       PixelRect grown = wanted;
       for (const Component& component : s.components) {
         if (component.area > options_.max_area_px || component.encloses_large_hole) continue;

@@ -313,6 +313,49 @@ TEST(MarkerDetector, FastPathEqualsReferenceImplementation) {
   EXPECT_GT(compared, 100);
 }
 
+// The stress take's optics: defocus of 1 px, noise of 5 grey levels, markers 60 above the skin.
+// Noise breaks the marker-side half of many rings; the whole ring still encloses the interior
+// (FillEnclosedByEitherSide), and the fast path still equals the reference.
+TEST(MarkerDetector, NoisyBlurredDiscsAreFoundWholeNotAsArcsOfTheirRings) {
+  int markers = 0, found_once = 0, split = 0;
+  double sum2 = 0;
+  for (uint32_t seed = 1; seed <= 4; ++seed) {
+    Scene scene;
+    scene.options.seed = seed;
+    scene.options.blur_sigma = 1.0;
+    scene.options.noise_sigma = 5.0;
+    scene.markers = ScatterSyntheticMarkers(60, 640, 480, 4.0, 22.0, 10.0, 0.3, seed);
+    for (SyntheticMarker& marker : scene.markers) marker.contrast = 60;
+    scene.image = RenderSyntheticMarkers(scene.options, scene.markers);
+    MarkerDetector detector;
+    const MarkerDetectionResult result = detector.Detect(scene.image);
+    for (const SyntheticMarker& marker : scene.markers) {
+      ++markers;
+      int near = 0;
+      double best = 1e9;
+      for (const MarkerDetection& d : result.detections) {
+        const double e = std::hypot(d.x_px - marker.x_px, d.y_px - marker.y_px);
+        if (e < 2 * marker.radius_px) ++near;
+        best = std::min(best, e);
+      }
+      split += near > 1 ? 1 : 0;
+      if (near == 1) {
+        ++found_once;
+        sum2 += best * best;
+      }
+    }
+    ExpectSameDetections(ReferenceDetectMarkers(scene.image, detector.options()), result.detections,
+                         1e-9, "seed " + std::to_string(seed));
+  }
+  const double rms = std::sqrt(sum2 / found_once);
+  std::cout << "noisy blurred discs: " << found_once << "/" << markers << " found once, " << split
+            << " split, centroid RMS " << rms << " px\n";
+  // Marker-side rings alone: 74 of the 240 split, 164 found once, 0.53 px.
+  EXPECT_LE(split, markers / 10);
+  EXPECT_GE(found_once, markers * 9 / 10);
+  EXPECT_LT(rms, 0.35);
+}
+
 TEST(MarkerDetector, FastPathEqualsReferenceOnNoise) {
   std::mt19937 rng(3);
   for (int trial = 0; trial < 4; ++trial) {

@@ -128,6 +128,32 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
     }
   }
 
+  // Interiors enclosed by edges of either side (with marker-side edges, no closing): every
+  // background region (4-connected) of the whole ring's edges, of at most max_area_px pixels,
+  // brighter (in the marker's direction) than its horizontal neighbours, at least half of which
+  // are marker-side edges, joins the edges.
+  if (options.marker_side_edges && !options.close_gaps) {
+    cv::Mat_<uint8_t> either(height, width, uint8_t{0});
+    for (int y = 1; y + 1 < height; ++y)
+      for (int x = 1; x + 1 < width; ++x) either(y, x) = magnitude(y, x) >= threshold ? 1 : 0;
+    for (const std::vector<Pixel>& region : Components(either, 0, false)) {
+      if (static_cast<int>(region.size()) > options.max_area_px) continue;
+      int64_t inside = 0, beside = 0, beside_count = 0, beside_marker_side = 0;
+      for (const Pixel& p : region) {
+        inside += at(p.x, p.y);
+        for (const int x : {p.x - 1, p.x + 1}) {
+          if (x < 0 || x >= width || either(p.y, x) == 0) continue;
+          beside += at(x, p.y);
+          ++beside_count;
+          beside_marker_side += edge(p.y, x);
+        }
+      }
+      const int64_t lift = inside * beside_count - beside * static_cast<int64_t>(region.size());
+      if (beside_count == 0 || 2 * beside_marker_side < beside_count || sign * lift <= 0) continue;
+      for (const Pixel& p : region) closed(p.y, p.x) = 1;
+    }
+  }
+
   // Interior fill: every background region (4-connected) of at most max_area_px pixels.
   cv::Mat_<uint8_t> filled = closed.clone();
   const std::vector<std::vector<Pixel>> background = Components(closed, 0, false);
