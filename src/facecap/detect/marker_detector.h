@@ -58,7 +58,10 @@ struct MarkerDetectorOptions {
   // and a darker feature beside it (an eye, the lips, the face's outline) then splits at its
   // middle, where the Laplacian changes sign, so the marker's region stays its own instead of
   // merging with the feature's edges; the marker's region is the inner half of its ring and the
-  // filled interior. Still a 3x3 decision per pixel, so window mode stays exact.
+  // filled interior. Still a 3x3 decision per pixel, so window mode stays exact. Where noise
+  // breaks the inner half, the interior that the whole ring (edges of either side) encloses is
+  // filled as well if it looks like a marker's inside (FillEnclosedByEitherSide in
+  // marker_detector.cc); without that, such a ring came out as arcs, two detections 2 px off.
   bool marker_side_edges = true;
   // ... by more than this many grey levels: on a linear ramp between a marker and a feature the
   // Laplacian is noise around 0, and the split must not depend on it.
