@@ -474,7 +474,9 @@ void FindHoles(const std::vector<uint64_t>& mask, const PixelRect& rect, int ima
     for (int k = s.bg_row_begin[j]; k < s.bg_row_begin[j + 1]; ++k) {
       const Run& run = s.bg_runs[k];
       if (run.x1 <= run.x0) continue;
+      // Every run points at its root from here on: later passes read s.bg_parent directly.
       const int root = FindRoot(s.bg_parent, k);
+      s.bg_parent[k] = root;
       s.bg_area[root] += run.x1 - run.x0;
       if (row_touches || (run.x0 == 0 && left_inside) || (run.x1 == w && right_inside))
         s.bg_touches[root] = 1;
@@ -483,9 +485,9 @@ void FindHoles(const std::vector<uint64_t>& mask, const PixelRect& rect, int ima
   }
   s.bg_hole.resize(bg_count);
   for (int k = 0; k < bg_count; ++k) {
-    const int root = FindRoot(s.bg_parent, k);
-    s.bg_hole[k] = s.bg_touches[root] == 0 && s.bg_area[root] <= max_area_px &&
-                   s.bg_runs[k].x1 > s.bg_runs[k].x0;
+    const int root = s.bg_parent[k];
+    s.bg_hole[k] = s.bg_runs[k].x1 > s.bg_runs[k].x0 && s.bg_touches[root] == 0 &&
+                   s.bg_area[root] <= max_area_px;
   }
 }
 
@@ -519,7 +521,7 @@ void FillEnclosedByEitherSide(const cv::Mat& grey, const PixelRect& rect, int im
     for (int k = s.bg_row_begin[j]; k < s.bg_row_begin[j + 1]; ++k) {
       if (!s.bg_hole[k]) continue;
       const Run& run = s.bg_runs[k];
-      const int root = FindRoot(s.bg_parent, k);
+      const int root = s.bg_parent[k];
       int64_t sum = 0;
       for (int x = run.x0; x < run.x1; ++x) sum += pixels[x];
       s.hole_inside[root] += sum;
@@ -536,7 +538,7 @@ void FillEnclosedByEitherSide(const cv::Mat& grey, const PixelRect& rect, int im
     uint64_t* marker_side = s.closed.data() + static_cast<size_t>(j) * s.stride;
     for (int k = s.bg_row_begin[j]; k < s.bg_row_begin[j + 1]; ++k) {
       if (!s.bg_hole[k]) continue;
-      const int root = FindRoot(s.bg_parent, k);
+      const int root = s.bg_parent[k];
       const int beside = s.hole_beside_count[root];
       if (beside == 0 || 2 * s.hole_beside_marker_side[root] < beside) continue;
       // sign x (mean inside - mean beside) > 0, in integers.
@@ -653,7 +655,7 @@ void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, i
     for (int k = 1; k < n; ++k) {  // Gaps between two foreground runs only.
       const int b = s.bg_row_begin[j] + k;
       if (s.bg_hole[b] || s.bg_runs[b].x1 <= s.bg_runs[b].x0) continue;
-      const int root = FindRoot(s.bg_parent, b);
+      const int root = s.bg_parent[b];
       if (s.bg_touches_any[root] || s.bg_area[root] <= max_area_px) continue;
       for (const int f : {fg_begin + k - 1, fg_begin + k}) {
         const int c = s.run_component[s.fg_to_filled[f]];
