@@ -42,10 +42,14 @@ std::map<int64_t, size_t> RowsByFrame(const CsvTable& table) {
   return rows;
 }
 
+// The result's samples labelled right (frame, marker), for the re-acquisition count.
+using LabelledSamples = std::set<std::pair<int64_t, std::string>>;
+
 nlohmann::ordered_json EvaluateMarkers(const CsvTable& result, const CsvTable& truth,
                                        const std::map<std::string, std::string>& group_of,
                                        const EvaluationOptions& options,
-                                       nlohmann::ordered_json* labels) {
+                                       nlohmann::ordered_json* labels,
+                                       LabelledSamples* labelled_right) {
   // Truth per frame: every marker's position.
   std::map<int64_t, std::vector<std::pair<std::string, Eigen::Vector3d>>> truth_by_frame;
   std::map<std::pair<int64_t, std::string>, Eigen::Vector3d> truth_at;
@@ -79,6 +83,7 @@ nlohmann::ordered_json EvaluateMarkers(const CsvTable& result, const CsvTable& t
     if (group != group_of.end()) groups[group->second].Add(error);
     if (error <= options.label_tolerance_mm) {
       ++right;
+      labelled_right->insert(it->first);
       continue;
     }
     for (const auto& [other, q] : truth_by_frame[frame]) {
@@ -201,32 +206,14 @@ nlohmann::ordered_json EvaluateEyes(const CsvTable& result, const CsvTable& trut
 // before. It is re-acquired within the window when the result labels it right (within the label
 // tolerance of its truth) in one of the window's first frames of that return; a return seen for
 // fewer frames than the window has only those. A frame the result discarded labels nothing.
-nlohmann::ordered_json EvaluateReacquisition(const CsvTable& result, const CsvTable& truth_markers,
+nlohmann::ordered_json EvaluateReacquisition(const CsvTable& result,
+                                             const LabelledSamples& labelled_right,
                                              const CsvTable& visibility,
                                              const EvaluationOptions& options) {
-  std::map<std::pair<int64_t, std::string>, Eigen::Vector3d> truth_at;
-  {
-    const int f = truth_markers.Column("frame"), m = truth_markers.Column("marker");
-    const int x = truth_markers.Column("x_mm"), y = truth_markers.Column("y_mm"),
-              z = truth_markers.Column("z_mm");
-    for (size_t r = 0; r < truth_markers.rows.size(); ++r) {
-      truth_at[{truth_markers.Integer(r, f), truth_markers.Text(r, m)}] = Eigen::Vector3d(
-          truth_markers.Number(r, x), truth_markers.Number(r, y), truth_markers.Number(r, z));
-    }
-  }
-  std::set<std::pair<int64_t, std::string>> labelled_right;
   int64_t last_result_frame = -1;
-  {
-    const int f = result.Column("frame"), m = result.Column("marker");
-    const int x = result.Column("x_mm"), y = result.Column("y_mm"), z = result.Column("z_mm");
-    for (size_t r = 0; r < result.rows.size(); ++r) {
-      const std::pair<int64_t, std::string> key{result.Integer(r, f), result.Text(r, m)};
-      last_result_frame = std::max(last_result_frame, key.first);
-      const auto it = truth_at.find(key);
-      if (it == truth_at.end()) continue;
-      const Eigen::Vector3d p(result.Number(r, x), result.Number(r, y), result.Number(r, z));
-      if ((p - it->second).norm() <= options.label_tolerance_mm) labelled_right.insert(key);
-    }
+  const int result_frame = result.Column("frame");
+  for (size_t r = 0; r < result.rows.size(); ++r) {
+    last_result_frame = std::max(last_result_frame, result.Integer(r, result_frame));
   }
   // Views per marker and frame, over the frames the result covers.
   std::map<std::string, std::map<int64_t, int>> views;
@@ -307,14 +294,14 @@ nlohmann::ordered_json EvaluateResult(const fs::path& result_dir, const fs::path
   out["result"] = result_dir.string();
   out["truth"] = truth_dir.string();
   if (BothHave(result_dir, truth_dir, "markers.csv")) {
+    const CsvTable result_markers = ReadCsv(result_dir / "markers.csv");
     nlohmann::ordered_json labels;
-    out["markers"] =
-        EvaluateMarkers(ReadCsv(result_dir / "markers.csv"), ReadCsv(truth_dir / "markers.csv"),
-                        group_of, options, &labels);
+    LabelledSamples labelled_right;
+    out["markers"] = EvaluateMarkers(result_markers, ReadCsv(truth_dir / "markers.csv"), group_of,
+                                     options, &labels, &labelled_right);
     out["labels"] = labels;
     if (fs::is_regular_file(truth_dir / "visibility.csv")) {
-      out["reacquisition"] = EvaluateReacquisition(ReadCsv(result_dir / "markers.csv"),
-                                                   ReadCsv(truth_dir / "markers.csv"),
+      out["reacquisition"] = EvaluateReacquisition(result_markers, labelled_right,
                                                    ReadCsv(truth_dir / "visibility.csv"), options);
     }
   }
