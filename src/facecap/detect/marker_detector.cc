@@ -10,6 +10,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "facecap/detect/edge_bits_avx2.h"
 #include "facecap/detect/faint_detections.h"
 #include "facecap/util/error.h"
 
@@ -139,14 +140,13 @@ void ExtractRuns(const uint64_t* row, int n, std::vector<Run>& runs) {
   }
 }
 
-// Packs n bytes of 0 or 1 (readable up to the next multiple of 8, zero there) into a bit row.
-void PackRow(const uint8_t* bytes, int n, uint64_t* row, int words) {
-  std::fill(row, row + words, 0);
+// ORs n bytes of 0 or 1 (readable up to the next multiple of 8) into a bit row from pixel `pos`.
+void OrPackedBytes(const uint8_t* bytes, int n, uint64_t* row, int pos) {
   for (int i = 0; i < n; i += 8) {
     uint64_t eight;
     std::memcpy(&eight, bytes + i, 8);
     // Byte k (0 or 1) lands on bit 56 + k of the product: the eight bytes become one.
-    row[i >> 6] |= ((eight * 0x0102040810204080ull) >> 56) << (i & 63);
+    OrBits(row, pos + i, ((eight * 0x0102040810204080ull) >> 56) & LowBits(std::min(8, n - i)));
   }
 }
 
@@ -235,14 +235,15 @@ namespace {
 #define FACECAP_ALSO_FOR_AVX2
 #endif
 
-// Writes the edge decisions (|gx| + |gy| >= threshold) of image row y, columns [xa, xb), to
-// out[0, xb - xa). Requires 1 <= y <= height - 2 and 1 <= xa <= xb <= width - 1. One fused pass:
-// the separable Sobel (vertical smoothing and difference, then horizontal), magnitude and
-// threshold in 16-bit integers, in loops the compiler vectorises. Where the image row allows, the
-// loops run on to a multiple of 16 columns, so that a window's short rows need no scalar tail;
-// returns the number of magnitudes computed (>= xb - xa, those beyond are of the columns after).
-// Also compiled for AVX2: the wider registers halve the time of the image passes where the
-// machine has them, as OpenCV's own kernels choose theirs.
+// The gradient magnitudes |gx| + |gy| (s.magnitude) and side values (s.side, see below) of image
+// row y, columns [xa, xb). Requires 1 <= y <= height - 2 and 1 <= xa <= xb <= width - 1. The
+// separable Sobel (vertical smoothing and difference, then horizontal) in 16-bit integers, in
+// loops the compiler vectorises. Where the image row allows, the loops run on to a multiple of 16
+// columns, so that short rows need no scalar tail; returns the number of magnitudes computed
+// (>= xb - xa, those beyond are of the columns after). The portable path of the edge decisions
+// (EdgeBitsRowAvx2 makes them where the machine has AVX2) and the automatic threshold's
+// histogram. Also compiled for AVX2: the wider registers halve its time, as OpenCV's own kernels
+// choose theirs.
 FACECAP_ALSO_FOR_AVX2 int SobelMagnitudeRow(const cv::Mat& grey, int y, int xa, int xb,
                                             MarkerDetector::Scratch& s) {
   const int rounded = (xb - xa + 15) / 16 * 16;
@@ -330,7 +331,8 @@ int AutomaticThreshold(const cv::Mat& grey, const std::vector<PixelRect>& rects,
 // apart). Exactly the full-image result restricted to `rect`: edges are computed over rect + 2
 // from the real image around it, the image's outermost pixels have no gradient (no edge), and
 // pixels outside the image take no part in the closing (ignored by the dilation and by the
-// erosion). One pass per row fuses the Sobel, the threshold and the packing into bits.
+// erosion). One pass per row fuses the Sobel, the threshold and the packing into bits
+// (EdgeBitsRowAvx2, else the portable passes).
 void ClosedEdgeMask(const cv::Mat& grey, const PixelRect& rect, int threshold, bool close_gaps,
                     int side_sign, int side_margin, MarkerDetector::Scratch& s) {
   const int width = grey.cols, height = grey.rows;
@@ -345,23 +347,27 @@ void ClosedEdgeMask(const cv::Mat& grey, const PixelRect& rect, int threshold, b
   edge_rows.assign(static_cast<size_t>(stride) * eh, 0);
   const bool either = side_sign != 0 && !close_gaps;
   s.either.assign(either ? static_cast<size_t>(stride) * eh : 0, 0);
-  // Edges where the Sobel is defined: 1 <= x <= width - 2, 1 <= y <= height - 2.
+  // Edges where the Sobel is defined: 1 <= x <= width - 2, 1 <= y <= height - 2. The AVX2
+  // kernel where the machine has it, the portable passes for the rest of a row (all of it
+  // elsewhere; the last columns of the image's rows, which the kernel's chunks cannot read past).
   const int xa = std::max(ex0, 1), xb = std::min(ex0 + ew, width - 1);
-  if (xb > xa) {
+  const bool avx2 = EdgeBitsAvx2Available();
+  for (int y = std::max(ey0, 1); y < std::min(ey0 + eh, height - 1) && xb > xa; ++y) {
+    uint64_t* marker_side_row = edge_rows.data() + static_cast<size_t>(y - ey0) * stride;
+    uint64_t* either_row =
+        either ? s.either.data() + static_cast<size_t>(y - ey0) * stride : nullptr;
+    const int x = avx2 ? EdgeBitsRowAvx2(grey, y, xa, xb, threshold, side_sign, side_margin,
+                                         marker_side_row, either_row, xa - ex0)
+                       : xa;
+    if (x == xb) continue;
+    const int computed = SobelMagnitudeRow(grey, y, x, xb, s);
     uint8_t* bytes = s.edge_bytes.data();
-    std::memset(bytes, 0, ew + 8);
-    for (int y = std::max(ey0, 1); y < std::min(ey0 + eh, height - 1); ++y) {
-      const int computed = SobelMagnitudeRow(grey, y, xa, xb, s);
-      ThresholdRow(s.magnitude.data(), s.side.data(), computed, threshold, side_sign, side_margin,
-                   bytes + (xa - ex0));
-      std::memset(bytes + (xb - ex0), 0, computed - (xb - xa));
-      PackRow(bytes, ew, edge_rows.data() + static_cast<size_t>(y - ey0) * stride, stride);
-      if (either) {
-        ThresholdRow(s.magnitude.data(), s.side.data(), computed, threshold, 0, 0,
-                     bytes + (xa - ex0));
-        std::memset(bytes + (xb - ex0), 0, computed - (xb - xa));
-        PackRow(bytes, ew, s.either.data() + static_cast<size_t>(y - ey0) * stride, stride);
-      }
+    ThresholdRow(s.magnitude.data(), s.side.data(), computed, threshold, side_sign, side_margin,
+                 bytes);
+    OrPackedBytes(bytes, xb - x, marker_side_row, x - ex0);
+    if (either) {
+      ThresholdRow(s.magnitude.data(), s.side.data(), computed, threshold, 0, 0, bytes);
+      OrPackedBytes(bytes, xb - x, either_row, x - ex0);
     }
   }
   if (!close_gaps) return;
