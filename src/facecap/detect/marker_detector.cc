@@ -186,6 +186,7 @@ void MarkerDetectorOptions::Check() const {
     throw fail("max_centre_grey", "must be in [0, 255]");
   if (!(min_roundness >= 0 && min_roundness <= 1)) throw fail("min_roundness", "must be in [0, 1]");
   if (max_candidates < 1) throw fail("max_candidates", "must be >= 1");
+  if (!(window_full_frame_share >= 0)) throw fail("window_full_frame_share", "must be >= 0");
 }
 
 struct MarkerDetector::Scratch {
@@ -1143,11 +1144,40 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
   }
   std::vector<std::vector<int>> members(count);
   for (int w = 0; w < count; ++w) members[FindRoot(cluster_of, w)].push_back(w);
-  result.window_detections.assign(windows.size(), {});
+  std::vector<PixelRect> cluster_bounds(count);
+  double covered = 0;
   for (int c = 0; c < count; ++c) {
     if (members[c].empty()) continue;
-    PixelRect bounds = first_rects[members[c].front()];
-    for (const int w : members[c]) bounds = BoundingRect(bounds, first_rects[w]);
+    cluster_bounds[c] = first_rects[members[c].front()];
+    for (const int w : members[c])
+      cluster_bounds[c] = BoundingRect(cluster_bounds[c], first_rects[w]);
+    const PixelRect clipped = Clip(cluster_bounds[c], width, height);
+    if (!clipped.empty()) covered += static_cast<double>(clipped.width()) * clipped.height();
+  }
+  // Where the clusters' rects cover more than window_full_frame_share of the image, the whole
+  // image is examined instead: the same detections at less cost (a region's measurement does not
+  // depend on where the examined pixels end, once it is whole within them).
+  const bool examine_whole = options_.threshold_mode == GradientThresholdMode::kFixed &&
+                             covered > options_.window_full_frame_share * width * height;
+  if (examine_whole) {
+    MarkerDetectionResult whole = Detect(grey);
+    whole.converted_from_colour = result.converted_from_colour;
+    whole.warnings.insert(whole.warnings.begin(), result.warnings.begin(), result.warnings.end());
+    result = std::move(whole);
+    for (size_t d = 0; d < result.detections.size(); ++d) {
+      for (int w = 0; w < count; ++w) {
+        const double dx = result.detections[d].x_px - windows[w].x_px;
+        const double dy = result.detections[d].y_px - windows[w].y_px;
+        if (dx * dx + dy * dy <= windows[w].radius_px * windows[w].radius_px)
+          found.push_back({static_cast<int64_t>(d), w, result.detections[d]});
+      }
+    }
+    result.detections.clear();
+  }
+  result.window_detections.assign(windows.size(), {});
+  for (int c = 0; c < count && !examine_whole; ++c) {
+    if (members[c].empty()) continue;
+    const PixelRect& bounds = cluster_bounds[c];
     // Whether a region's box, grown by `reach`, comes within a member's disc: only such a region
     // can hold a centroid inside one.
     const auto reaches_a_disc = [&](const PixelRect& b) {

@@ -121,6 +121,16 @@ struct MarkerDetectorOptions {
   // disc, b/a for an ellipse (a disc seen slanted by acos(b/a)). 0.3 keeps discs up to ~72 deg.
   double min_roundness = 0.3;
 
+  // Window mode with the fixed threshold: where the rects that the windows are examined in cover
+  // more than this share of the image, the whole image is examined instead and its detections
+  // inside the windows kept (the same detections: see DetectInWindows). Labelling a rect costs
+  // more per pixel than the whole frame does (its rows are short, and a region cut by its border
+  // is followed beyond it): on the standard take, 40 windows of radius 12 px are examined in
+  // rects covering 15-20% of the image, at 0.15 of the OpenCV baseline against the full frame's
+  // 0.19, so that the two meet near 20%. The tracking stage's windows, around every marker of
+  // the face, cover more.
+  double window_full_frame_share = 0.2;
+
   // At most this many candidates (regions within the area bounds) are measured per call, so that
   // an image of pure noise takes bounded time; the result says when the cap was reached.
   int max_candidates = 5000;
@@ -180,8 +190,9 @@ class MarkerDetector {
   // centroid_grow_px of the window's disc: every marker does). Windows whose squares overlap or
   // nearly touch are examined together, in the bounding rect of their squares (a region cut by its
   // border is re-examined in a larger area until it is whole), and every region is measured
-  // once. Throws for a bad image or a window with a non-finite centre or a radius <= 0 (naming
-  // the window).
+  // once; where those rects would cover more than window_full_frame_share of the image, the
+  // whole image is examined instead. Throws for a bad image or a window with a non-finite centre
+  // or a radius <= 0 (naming the window).
   MarkerDetectionResult DetectInWindows(const cv::Mat& image,
                                         const std::vector<SearchWindow>& windows);
 

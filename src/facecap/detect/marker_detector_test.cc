@@ -398,45 +398,53 @@ TEST(MarkerDetector, WindowModeEqualsFullFrameInsideTheWindows) {
     for (int i = 0; i < 30; ++i) windows.push_back({anywhere_x(rng), anywhere_y(rng), radius(rng)});
     windows.push_back({windows[0].x_px + 3, windows[0].y_px, 12});  // Overlapping windows[0].
 
-    const MarkerDetectionResult windowed = detector.DetectInWindows(scene.image, windows);
-    ASSERT_EQ(windowed.window_detections.size(), windows.size());
-    std::vector<MarkerDetection> expected;
-    for (const MarkerDetection& d : full.detections) {
-      const bool inside = std::any_of(windows.begin(), windows.end(), [&](const SearchWindow& w) {
-        return std::pow(d.x_px - w.x_px, 2) + std::pow(d.y_px - w.y_px, 2) <=
-               w.radius_px * w.radius_px;
-      });
-      if (inside) expected.push_back(d);
-    }
-    ExpectSameDetections(expected, windowed.detections, 0.0, "seed " + std::to_string(seed));
-    int empty_windows = 0;
-    for (size_t w = 0; w < windows.size(); ++w) {
-      std::vector<int> listed = windowed.window_detections[w];
-      for (size_t k = 1; k < listed.size(); ++k) {
-        const auto distance = [&](int d) {
-          return std::hypot(windowed.detections[d].x_px - windows[w].x_px,
-                            windowed.detections[d].y_px - windows[w].y_px);
-        };
-        EXPECT_LE(distance(listed[k - 1]), distance(listed[k])) << "nearest first";
+    // The windows' rects, and the whole image (where they would cover much of it).
+    for (const double full_frame_share : {1e9, 0.0}) {
+      MarkerDetectorOptions options;
+      options.window_full_frame_share = full_frame_share;
+      MarkerDetector windowed_detector(options);
+      const MarkerDetectionResult windowed =
+          windowed_detector.DetectInWindows(scene.image, windows);
+      if (full_frame_share == 0.0) EXPECT_EQ(windowed.components, full.components) << "whole";
+      ASSERT_EQ(windowed.window_detections.size(), windows.size());
+      std::vector<MarkerDetection> expected;
+      for (const MarkerDetection& d : full.detections) {
+        const bool inside = std::any_of(windows.begin(), windows.end(), [&](const SearchWindow& w) {
+          return std::pow(d.x_px - w.x_px, 2) + std::pow(d.y_px - w.y_px, 2) <=
+                 w.radius_px * w.radius_px;
+        });
+        if (inside) expected.push_back(d);
       }
-      std::sort(listed.begin(), listed.end());
-      std::vector<int> inside;
-      for (size_t d = 0; d < windowed.detections.size(); ++d) {
-        if (std::hypot(windowed.detections[d].x_px - windows[w].x_px,
-                       windowed.detections[d].y_px - windows[w].y_px) <= windows[w].radius_px)
-          inside.push_back(static_cast<int>(d));
+      ExpectSameDetections(expected, windowed.detections, 0.0, "seed " + std::to_string(seed));
+      int empty_windows = 0;
+      for (size_t w = 0; w < windows.size(); ++w) {
+        std::vector<int> listed = windowed.window_detections[w];
+        for (size_t k = 1; k < listed.size(); ++k) {
+          const auto distance = [&](int d) {
+            return std::hypot(windowed.detections[d].x_px - windows[w].x_px,
+                              windowed.detections[d].y_px - windows[w].y_px);
+          };
+          EXPECT_LE(distance(listed[k - 1]), distance(listed[k])) << "nearest first";
+        }
+        std::sort(listed.begin(), listed.end());
+        std::vector<int> inside;
+        for (size_t d = 0; d < windowed.detections.size(); ++d) {
+          if (std::hypot(windowed.detections[d].x_px - windows[w].x_px,
+                         windowed.detections[d].y_px - windows[w].y_px) <= windows[w].radius_px)
+            inside.push_back(static_cast<int>(d));
+        }
+        EXPECT_EQ(listed, inside) << "window " << w;
+        if (listed.empty()) ++empty_windows;
       }
-      EXPECT_EQ(listed, inside) << "window " << w;
-      if (listed.empty()) ++empty_windows;
+      EXPECT_GT(empty_windows, 0) << "some random windows hold no marker";
+      EXPECT_FALSE(windowed.window_detections[0].empty());
+      // Markers seen by both overlapping windows appear once in the detections.
+      for (size_t a = 0; a < windowed.detections.size(); ++a)
+        for (size_t b = a + 1; b < windowed.detections.size(); ++b)
+          EXPECT_GT(std::hypot(windowed.detections[a].x_px - windowed.detections[b].x_px,
+                               windowed.detections[a].y_px - windowed.detections[b].y_px),
+                    1.0);
     }
-    EXPECT_GT(empty_windows, 0) << "some random windows hold no marker";
-    EXPECT_FALSE(windowed.window_detections[0].empty());
-    // Markers seen by both overlapping windows appear once in the detections.
-    for (size_t a = 0; a < windowed.detections.size(); ++a)
-      for (size_t b = a + 1; b < windowed.detections.size(); ++b)
-        EXPECT_GT(std::hypot(windowed.detections[a].x_px - windowed.detections[b].x_px,
-                             windowed.detections[a].y_px - windowed.detections[b].y_px),
-                  1.0);
   }
 }
 
