@@ -73,38 +73,44 @@ __attribute__((target("avx2"))) inline uint32_t Bits32(__m256i low, __m256i high
 
 }  // namespace
 
-__attribute__((target("avx2"))) int EdgeBitsRowAvx2(const cv::Mat& grey, int y, int xa, int xb,
-                                                    int threshold, int side_sign, int side_margin,
-                                                    uint64_t* marker_side_bits,
-                                                    uint64_t* either_bits, int offset) {
+__attribute__((target("avx2"))) void EdgeBitsRowAvx2(const cv::Mat& grey, int y, int xa, int xb,
+                                                     int threshold, int side_sign, int side_margin,
+                                                     uint64_t* marker_side_bits,
+                                                     uint64_t* either_bits, int offset) {
   const uint8_t* above = grey.ptr<uint8_t>(y - 1);
   const uint8_t* row = grey.ptr<uint8_t>(y);
   const uint8_t* below = grey.ptr<uint8_t>(y + 1);
   const __m256i threshold_minus_one = _mm256_set1_epi16(static_cast<int16_t>(threshold - 1));
   const __m256i margin =
       _mm256_set1_epi16(static_cast<int16_t>(side_sign >= 0 ? side_margin : -side_margin));
-  int x = xa;
-  // A chunk reads columns x - 1 .. x + 32.
-  for (; x < xb && x + 33 <= grey.cols; x += 32) {
-    const Decisions16 low = Decide16(above, row, below, x, threshold_minus_one, side_sign, margin);
-    const Decisions16 high =
-        Decide16(above, row, below, x + 16, threshold_minus_one, side_sign, margin);
+  const auto chunk = [&](const uint8_t* a, const uint8_t* b, const uint8_t* c, int at, int x) {
+    const Decisions16 low = Decide16(a, b, c, at, threshold_minus_one, side_sign, margin);
+    const Decisions16 high = Decide16(a, b, c, at + 16, threshold_minus_one, side_sign, margin);
     const int n = xb - x;
     const uint64_t keep = n >= 32 ? 0xffffffffull : (uint64_t{1} << n) - 1;
     const int pos = offset + (x - xa);
     OrBits(marker_side_bits, pos, Bits32(low.marker_side, high.marker_side) & keep);
     if (either_bits != nullptr) OrBits(either_bits, pos, Bits32(low.edge, high.edge) & keep);
+  };
+  int x = xa;
+  // A chunk reads columns x - 1 .. x + 32.
+  for (; x < xb && x + 33 <= grey.cols; x += 32) chunk(above, row, below, x, x);
+  if (x < xb) {
+    // The last columns of the image's rows (xb <= cols - 1, so fewer than 32): from copies of
+    // the rows' ends, padded with zeros that only the columns beyond xb read.
+    uint8_t a[64] = {}, b[64] = {}, c[64] = {};
+    std::copy(above + x - 1, above + grey.cols, a);
+    std::copy(row + x - 1, row + grey.cols, b);
+    std::copy(below + x - 1, below + grey.cols, c);
+    chunk(a, b, c, 1, x);
   }
-  return std::min(x, xb);
 }
 
 #else
 
 bool EdgeBitsAvx2Available() { return false; }
 
-int EdgeBitsRowAvx2(const cv::Mat&, int, int xa, int, int, int, int, uint64_t*, uint64_t*, int) {
-  return xa;
-}
+void EdgeBitsRowAvx2(const cv::Mat&, int, int, int, int, int, int, uint64_t*, uint64_t*, int) {}
 
 #endif
 

@@ -17,15 +17,15 @@ namespace facecap {
 // Whether this machine runs EdgeBitsRowAvx2 (x86-64 with AVX2; decided once).
 bool EdgeBitsAvx2Available();
 
-// The edge decisions of image row y (1 <= y <= grey.rows - 2) for columns from xa (>= 1) on, in
-// chunks of 32 while the image row holds the column after a chunk, up to xb: a column with
-// |gx| + |gy| >= threshold sets bit (offset + column - xa) of `either_bits` (unless null), and of
-// `marker_side_bits` if also on the marker's side of the edge (side_sign +1: its grey x16 above
-// the binomial sum of its 3x3 neighbourhood by more than side_margin; -1: below it by more; 0:
-// either side). Bits are ORed in; the rows need a word of padding. Returns the first column left
-// to the portable path (xb when none).
-int EdgeBitsRowAvx2(const cv::Mat& grey, int y, int xa, int xb, int threshold, int side_sign,
-                    int side_margin, uint64_t* marker_side_bits, uint64_t* either_bits, int offset);
+// The edge decisions of image row y (1 <= y <= grey.rows - 2) for columns [xa, xb) (1 <= xa,
+// xb <= grey.cols - 1), 32 at a time: a column with |gx| + |gy| >= threshold sets bit
+// (offset + column - xa) of `either_bits` (unless null), and of `marker_side_bits` if also on
+// the marker's side of the edge (side_sign +1: its grey x16 above the binomial sum of its 3x3
+// neighbourhood by more than side_margin; -1: below it by more; 0: either side). Bits are ORed
+// in; the rows need a word of padding. Only where EdgeBitsAvx2Available().
+void EdgeBitsRowAvx2(const cv::Mat& grey, int y, int xa, int xb, int threshold, int side_sign,
+                     int side_margin, uint64_t* marker_side_bits, uint64_t* either_bits,
+                     int offset);
 
 // ORs the low n bits of `bits` (n <= 64, the rest zero) into a bit row at pixel `pos`.
 inline void OrBits(uint64_t* row, int pos, uint64_t bits) {

@@ -38,9 +38,9 @@ Decision DecideByFormula(const cv::Mat& grey, int x, int y, int threshold, int s
 
 bool Bit(const std::vector<uint64_t>& row, int i) { return (row[i >> 6] >> (i & 63)) & 1; }
 
-// Every column the kernel reports, on random images of blobs and noise, for both polarities and
-// either side, at several thresholds and bit offsets: the bits are the formula's, and no bit is
-// set outside the columns asked for.
+// Every column, on random images of blobs and noise, for both polarities and either side, at
+// several thresholds and bit offsets, up to the image's last column but one (the kernel's copied
+// tail): the bits are the formula's, and no bit is set outside the columns asked for.
 TEST(EdgeBitsAvx2, EqualsTheFormulasAtEveryColumn) {
   if (!EdgeBitsAvx2Available()) GTEST_SKIP() << "this machine has no AVX2";
   std::mt19937 rng(5);
@@ -53,20 +53,17 @@ TEST(EdgeBitsAvx2, EqualsTheFormulasAtEveryColumn) {
   for (const int side_sign : {1, -1, 0}) {
     for (const int threshold : {1, 64, 300}) {
       for (const int offset : {0, 5, 63}) {
-        for (const auto& [xa, xb] :
-             std::vector<std::pair<int, int>>{{1, 202}, {7, 40}, {3, 34}, {50, 51}}) {
+        for (const auto& [xa, xb] : std::vector<std::pair<int, int>>{
+                 {1, 202}, {7, 40}, {3, 34}, {50, 51}, {190, 202}, {201, 202}}) {
           for (int y = 1; y < grey.rows - 1; ++y) {
             std::vector<uint64_t> side_bits(8, 0), either_bits(8, 0);
-            const int done = EdgeBitsRowAvx2(grey, y, xa, xb, threshold, side_sign, 32,
-                                             side_bits.data(), either_bits.data(), offset);
+            EdgeBitsRowAvx2(grey, y, xa, xb, threshold, side_sign, 32, side_bits.data(),
+                            either_bits.data(), offset);
             const std::string where = "sign " + std::to_string(side_sign) + " threshold " +
                                       std::to_string(threshold) + " row " + std::to_string(y);
-            ASSERT_GE(done, xa);
-            ASSERT_LE(done, xb);
-            ASSERT_TRUE(done == xb || done + 33 > grey.cols) << where << ": stopped early";
             for (int i = 0; i < 8 * 64; ++i) {
               const int x = xa + i - offset;
-              if (x < xa || x >= done) {
+              if (x < xa || x >= xb) {
                 ASSERT_FALSE(Bit(side_bits, i) || Bit(either_bits, i)) << where << " bit " << i;
                 continue;
               }

@@ -349,26 +349,26 @@ void ClosedEdgeMask(const cv::Mat& grey, const PixelRect& rect, int threshold, b
   const bool either = side_sign != 0 && !close_gaps;
   s.either.assign(either ? static_cast<size_t>(stride) * eh : 0, 0);
   // Edges where the Sobel is defined: 1 <= x <= width - 2, 1 <= y <= height - 2. The AVX2
-  // kernel where the machine has it, the portable passes for the rest of a row (all of it
-  // elsewhere; the last columns of the image's rows, which the kernel's chunks cannot read past).
+  // kernel where the machine has it, else the portable passes.
   const int xa = std::max(ex0, 1), xb = std::min(ex0 + ew, width - 1);
   const bool avx2 = EdgeBitsAvx2Available();
   for (int y = std::max(ey0, 1); y < std::min(ey0 + eh, height - 1) && xb > xa; ++y) {
     uint64_t* marker_side_row = edge_rows.data() + static_cast<size_t>(y - ey0) * stride;
     uint64_t* either_row =
         either ? s.either.data() + static_cast<size_t>(y - ey0) * stride : nullptr;
-    const int x = avx2 ? EdgeBitsRowAvx2(grey, y, xa, xb, threshold, side_sign, side_margin,
-                                         marker_side_row, either_row, xa - ex0)
-                       : xa;
-    if (x == xb) continue;
-    const int computed = SobelMagnitudeRow(grey, y, x, xb, s);
+    if (avx2) {
+      EdgeBitsRowAvx2(grey, y, xa, xb, threshold, side_sign, side_margin, marker_side_row,
+                      either_row, xa - ex0);
+      continue;
+    }
+    const int computed = SobelMagnitudeRow(grey, y, xa, xb, s);
     uint8_t* bytes = s.edge_bytes.data();
     ThresholdRow(s.magnitude.data(), s.side.data(), computed, threshold, side_sign, side_margin,
                  bytes);
-    OrPackedBytes(bytes, xb - x, marker_side_row, x - ex0);
+    OrPackedBytes(bytes, xb - xa, marker_side_row, xa - ex0);
     if (either) {
       ThresholdRow(s.magnitude.data(), s.side.data(), computed, threshold, 0, 0, bytes);
-      OrPackedBytes(bytes, xb - x, either_row, x - ex0);
+      OrPackedBytes(bytes, xb - xa, either_row, xa - ex0);
     }
   }
   if (!close_gaps) return;
