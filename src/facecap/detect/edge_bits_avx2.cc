@@ -71,6 +71,26 @@ __attribute__((target("avx2"))) inline uint32_t Bits32(__m256i low, __m256i high
   return static_cast<uint32_t>(_mm256_movemask_epi8(packed));
 }
 
+// The decisions of columns x .. x + 31 (the first n of them kept) of the rows above, at and
+// below, read from index `at` of those pointers, ORed into the bit rows at pixel `pos`. A function
+// of its own rather than a lambda in EdgeBitsRowAvx2: a lambda does not take its enclosing
+// function's target, and the vectors would cross between code compiled with and without AVX.
+__attribute__((target("avx2"))) inline void OrChunk32(const uint8_t* above, const uint8_t* row,
+                                                      const uint8_t* below, int at, int n,
+                                                      int threshold, int side_sign, int side_margin,
+                                                      uint64_t* marker_side_bits,
+                                                      uint64_t* either_bits, int pos) {
+  const __m256i threshold_minus_one = _mm256_set1_epi16(static_cast<int16_t>(threshold - 1));
+  const __m256i margin =
+      _mm256_set1_epi16(static_cast<int16_t>(side_sign >= 0 ? side_margin : -side_margin));
+  const Decisions16 low = Decide16(above, row, below, at, threshold_minus_one, side_sign, margin);
+  const Decisions16 high =
+      Decide16(above, row, below, at + 16, threshold_minus_one, side_sign, margin);
+  const uint64_t keep = n >= 32 ? 0xffffffffull : (uint64_t{1} << n) - 1;
+  OrBits(marker_side_bits, pos, Bits32(low.marker_side, high.marker_side) & keep);
+  if (either_bits != nullptr) OrBits(either_bits, pos, Bits32(low.edge, high.edge) & keep);
+}
+
 }  // namespace
 
 __attribute__((target("avx2"))) void EdgeBitsRowAvx2(const cv::Mat& grey, int y, int xa, int xb,
@@ -80,21 +100,12 @@ __attribute__((target("avx2"))) void EdgeBitsRowAvx2(const cv::Mat& grey, int y,
   const uint8_t* above = grey.ptr<uint8_t>(y - 1);
   const uint8_t* row = grey.ptr<uint8_t>(y);
   const uint8_t* below = grey.ptr<uint8_t>(y + 1);
-  const __m256i threshold_minus_one = _mm256_set1_epi16(static_cast<int16_t>(threshold - 1));
-  const __m256i margin =
-      _mm256_set1_epi16(static_cast<int16_t>(side_sign >= 0 ? side_margin : -side_margin));
-  const auto chunk = [&](const uint8_t* a, const uint8_t* b, const uint8_t* c, int at, int x) {
-    const Decisions16 low = Decide16(a, b, c, at, threshold_minus_one, side_sign, margin);
-    const Decisions16 high = Decide16(a, b, c, at + 16, threshold_minus_one, side_sign, margin);
-    const int n = xb - x;
-    const uint64_t keep = n >= 32 ? 0xffffffffull : (uint64_t{1} << n) - 1;
-    const int pos = offset + (x - xa);
-    OrBits(marker_side_bits, pos, Bits32(low.marker_side, high.marker_side) & keep);
-    if (either_bits != nullptr) OrBits(either_bits, pos, Bits32(low.edge, high.edge) & keep);
-  };
   int x = xa;
   // A chunk reads columns x - 1 .. x + 32.
-  for (; x < xb && x + 33 <= grey.cols; x += 32) chunk(above, row, below, x, x);
+  for (; x < xb && x + 33 <= grey.cols; x += 32) {
+    OrChunk32(above, row, below, x, xb - x, threshold, side_sign, side_margin, marker_side_bits,
+              either_bits, offset + (x - xa));
+  }
   if (x < xb) {
     // The last columns of the image's rows (xb <= cols - 1, so fewer than 32): from copies of
     // the rows' ends, padded with zeros that only the columns beyond xb read.
@@ -102,7 +113,8 @@ __attribute__((target("avx2"))) void EdgeBitsRowAvx2(const cv::Mat& grey, int y,
     std::copy(above + x - 1, above + grey.cols, a);
     std::copy(row + x - 1, row + grey.cols, b);
     std::copy(below + x - 1, below + grey.cols, c);
-    chunk(a, b, c, 1, x);
+    OrChunk32(a, b, c, 1, xb - x, threshold, side_sign, side_margin, marker_side_bits, either_bits,
+              offset + (x - xa));
   }
 }
 
