@@ -1030,6 +1030,12 @@ int EdgeSideMargin(const MarkerDetectorOptions& options) {
   return static_cast<int>(std::lround(16 * options.marker_side_margin));
 }
 
+// Whether the detection's centroid lies inside the window's disc.
+bool Holds(const SearchWindow& window, const MarkerDetection& detection) {
+  const double dx = detection.x_px - window.x_px, dy = detection.y_px - window.y_px;
+  return dx * dx + dy * dy <= window.radius_px * window.radius_px;
+}
+
 bool SortedByRows(const MarkerDetection& a, const MarkerDetection& b) {
   if (a.y_px != b.y_px) return a.y_px < b.y_px;
   return a.x_px < b.x_px;
@@ -1166,9 +1172,7 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
     result = std::move(whole);
     for (size_t d = 0; d < result.detections.size(); ++d) {
       for (int w = 0; w < count; ++w) {
-        const double dx = result.detections[d].x_px - windows[w].x_px;
-        const double dy = result.detections[d].y_px - windows[w].y_px;
-        if (dx * dx + dy * dy <= windows[w].radius_px * windows[w].radius_px)
+        if (Holds(windows[w], result.detections[d]))
           found.push_back({static_cast<int64_t>(d), w, result.detections[d]});
       }
     }
@@ -1243,10 +1247,7 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
       if (!measured->second) continue;
       const MarkerDetection& detection = *measured->second;
       for (const int w : members[c]) {
-        const double dx = detection.x_px - windows[w].x_px, dy = detection.y_px - windows[w].y_px;
-        if (dx * dx + dy * dy <= windows[w].radius_px * windows[w].radius_px) {
-          found.push_back({component.key, w, detection});
-        }
+        if (Holds(windows[w], detection)) found.push_back({component.key, w, detection});
       }
     }
   }
