@@ -42,15 +42,25 @@ const DetectBenchScene& Scene(int width, int height) {
   return scenes.emplace(std::make_pair(width, height), std::move(scene)).first->second;
 }
 
-void BM_FacecapFullFrame(benchmark::State& state) {
+void RunFullFrame(benchmark::State& state, const MarkerDetectorOptions& options) {
   const DetectBenchScene& scene = Scene(state.range(0), state.range(1));
-  MarkerDetector detector;
+  MarkerDetector detector(options);
   size_t i = 0, found = 0;
   for (auto _ : state) {
     found += detector.Detect(scene.images[i]).detections.size();
     i = (i + 1) % scene.images.size();
   }
   state.counters["markers"] = benchmark::Counter(found, benchmark::Counter::kAvgIterations);
+}
+
+void BM_FacecapFullFrame(benchmark::State& state) { RunFullFrame(state, {}); }
+
+// The same without the centre's refinement on the rim (MarkerDetectorOptions::rim_fit): what
+// that refinement costs.
+void BM_FacecapFullFrameWithoutRimFit(benchmark::State& state) {
+  MarkerDetectorOptions options;
+  options.rim_fit = false;
+  RunFullFrame(state, options);
 }
 
 void BM_FacecapWindows(benchmark::State& state) {
@@ -92,6 +102,7 @@ void BM_OpenCvSimpleBlobDetector(benchmark::State& state) {
 #define FACECAP_DETECT_BENCH(function) \
   BENCHMARK(function)->Args({640, 480})->Args({1920, 1080})->Unit(benchmark::kMillisecond)
 FACECAP_DETECT_BENCH(BM_FacecapFullFrame);
+FACECAP_DETECT_BENCH(BM_FacecapFullFrameWithoutRimFit);
 FACECAP_DETECT_BENCH(BM_FacecapWindows);
 FACECAP_DETECT_BENCH(BM_OpenCvComposedBaseline);
 FACECAP_DETECT_BENCH(BM_OpenCvSimpleBlobDetector);
@@ -117,7 +128,9 @@ class RatioReporter : public benchmark::ConsoleReporter {
                 << " (target <= 0.25), windows / baseline = "
                 << time("BM_FacecapWindows") / baseline
                 << " (target <= 0.05), SimpleBlobDetector / baseline = "
-                << time("BM_OpenCvSimpleBlobDetector") / baseline << "\n";
+                << time("BM_OpenCvSimpleBlobDetector") / baseline
+                << ", full frame without the rim fit / baseline = "
+                << time("BM_FacecapFullFrameWithoutRimFit") / baseline << "\n";
     }
   }
 

@@ -250,6 +250,10 @@ void AddDetectCommand(CLI::App& app) {
       ->add_option("--weight-saturation", d.weight_saturation,
                    "centroid weights stop growing at this coverage")
       ->capture_default_str();
+  detect->add_flag("--rim-fit,!--no-rim-fit", d.rim_fit,
+                   "refine each centre on the marker's rim (an ellipse through the steepest fall "
+                   "of the grey along rays), where the skin beside it is not a plane; "
+                   "--no-rim-fit: the weighted centroid alone");
   detect
       ->add_option("--min-contrast", d.min_contrast,
                    "grey at the centroid minus the background, at least")

@@ -12,6 +12,7 @@
 
 #include "facecap/detect/edge_bits_avx2.h"
 #include "facecap/detect/faint_detections.h"
+#include "facecap/detect/rim_ellipse_fit.h"
 #include "facecap/util/error.h"
 
 namespace facecap {
@@ -983,6 +984,9 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
   const double lambda_max = half_trace + root, lambda_min = half_trace - root;
   detection.roundness = lambda_max > 0 ? std::sqrt(std::max(0.0, lambda_min) / lambda_max) : 0;
   if (detection.roundness < options.min_roundness) return false;
+  if (options.rim_fit)
+    FitRimEllipseCentre(grey, {detection.x_px, detection.y_px, cuu, cuv, cvv}, options.polarity,
+                        &detection.x_px, &detection.y_px);
 
   detection.area_px = component.area;
   const PixelRect& b = component.bbox;

@@ -3,7 +3,7 @@
 // Marker extraction (paper sections 3.1-3.2, NOTES.md): 3x3 Sobel -> bi-level threshold of the
 // gradient magnitude, kept on the marker's side of each edge -> gap filling (3x3 closing,
 // optional) -> interior fill -> connected components -> area bounds -> sub-pixel centroid ->
-// grey-level check at the centroid -> sorted order.
+// grey-level check at the centroid -> centre refined on the marker's rim -> sorted order.
 // And the search-window mode of the tracking stage (paper section 7): the same measurement
 // inside small windows around predicted positions, at a cost that follows the area the windows
 // cover.
@@ -97,6 +97,9 @@ struct MarkerDetectorOptions {
   // marker_detector.cc for why).
   double weight_floor = 0.6;
   double weight_saturation = 0.9;
+  // The centre refined on the rim (rim_ellipse_fit.h): an ellipse through the points where the
+  // grey falls fastest, where the background beside the marker is not a plane.
+  bool rim_fit = true;
 
   // Grey-level check at the centroid (paper 3.2), in the marker's direction: the bilinear grey
   // at the centroid minus the fitted background there must be at least min_contrast; and the
@@ -146,7 +149,9 @@ struct MarkerDetection {
   double roundness = 0;  // sqrt(lambda_min / lambda_max), in (0, 1].
   double contrast = 0;   // Grey at the centroid minus local background, marker's direction.
   double grey = 0;       // Bilinear grey at the centroid.
-  bool touches_image_border = false;  // Cut by the image edge: the centroid is of the part seen.
+  // Cut by the image edge: the centre is of the part seen, or of the whole disc where rim_fit
+  // saw enough of its rim.
+  bool touches_image_border = false;
 };
 
 // A search window of the tracking stage: a disc around a predicted position.

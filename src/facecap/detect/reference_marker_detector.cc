@@ -8,6 +8,7 @@
 #include <deque>
 
 #include "facecap/detect/faint_detections.h"
+#include "facecap/detect/rim_ellipse_fit.h"
 
 namespace facecap {
 namespace {
@@ -303,6 +304,11 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(covariance).eigenvalues();
     detection.roundness = lambda(1) > 0 ? std::sqrt(std::max(0.0, lambda(0)) / lambda(1)) : 0;
     if (detection.roundness < options.min_roundness) continue;
+    if (options.rim_fit)
+      FitRimEllipseCentre(
+          grey,
+          {detection.x_px, detection.y_px, covariance(0, 0), covariance(0, 1), covariance(1, 1)},
+          options.polarity, &detection.x_px, &detection.y_px);
     detection.area_px = area;
     detection.touches_image_border =
         bx0 <= 1 || by0 <= 1 || bx1 + 1 >= width - 1 || by1 + 1 >= height - 1;
