@@ -23,6 +23,8 @@ struct CaseOutcome {
   std::vector<int> point_of_marker;
   int match_count = 0;
   HornAlignment rigid_fit;
+  // The pose is Horn's method on every matched marker (TrackerOptions::pose_from_all_matched).
+  bool pose_from_all_matched = false;
 };
 
 std::vector<Eigen::Vector3d> PredictInRig(const Rigid3& rig_from_face,
@@ -72,6 +74,9 @@ void TrackerOptions::Check() const {
   if (min_rigid_matches < 3) throw BadInput(where + ": min_rigid_matches", "must be >= 3");
   if (!(max_rigid_rms_mm > 0)) throw BadInput(where + ": max_rigid_rms_mm", "must be > 0");
   if (!(rigid_outlier_mm > 0)) throw BadInput(where + ": rigid_outlier_mm", "must be > 0");
+  if (all_matched_min < min_rigid_matches) {
+    throw BadInput(where + ": all_matched_min", "must be >= min_rigid_matches");
+  }
 }
 
 std::string_view TrackedMarkerStateName(TrackedMarkerState state) {
@@ -111,6 +116,7 @@ Tracker::Tracker(MarkerTemplate layout, const TrackerOptions& options)
                                                       : PolygonOrientation::kClockwise;
   }
   last_displacement_in_face_.assign(layout_.size(), Eigen::Vector3d::Zero());
+  anchor_displacement_in_face_.assign(layout_.size(), std::nullopt);
   neighbours_.resize(layout_.size());
   neighbour_displacement_when_seen_.resize(layout_.size());
   for (int m = 0; m < layout_.size(); ++m) {
@@ -302,6 +308,38 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     return fit;
   };
 
+  // Horn's method on every matched marker at its place in the face frame in the last frame
+  // the rigid markers posed (TrackerOptions::pose_from_all_matched), dropping the worst while it
+  // lies off the fit by more than rigid_outlier_mm; the matches themselves are kept.
+  const auto fit_all_matched = [&](const std::vector<int>& point_of_marker) {
+    std::vector<int> used;
+    for (int m = 0; m < markers; ++m) {
+      if (point_of_marker[m] >= 0 && anchor_displacement_in_face_[m]) used.push_back(m);
+    }
+    HornAlignment fit;
+    while (true) {
+      std::vector<Eigen::Vector3d> in_face, in_rig;
+      for (const int m : used) {
+        in_face.push_back(neutral_in_face_[m] + *anchor_displacement_in_face_[m]);
+        in_rig.push_back(points_in_rig[point_of_marker[m]]);
+      }
+      fit = AlignHorn(in_face, in_rig);
+      if (!fit.ok() || static_cast<int>(used.size()) <= options_.min_rigid_matches) break;
+      size_t worst = used.size();
+      double worst_error = options_.rigid_outlier_mm;
+      for (size_t i = 0; i < used.size(); ++i) {
+        const double error = (fit.q_from_p * in_face[i] - in_rig[i]).norm();
+        if (error > worst_error) {
+          worst_error = error;
+          worst = i;
+        }
+      }
+      if (worst == used.size()) break;
+      used.erase(used.begin() + worst);
+    }
+    return fit;
+  };
+
   // The second hypothesis of every marker and the last frame's distractors, under a pose.
   std::vector<Eigen::Vector3d> held_in_rig, distractors_in_rig;
   const auto clutter_under = [&](const Rigid3& rig_from_face) {
@@ -331,16 +369,29 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       return outcome;
     }
     outcome.rigid_fit = fit_rigid(outcome.point_of_marker);
-    if (!outcome.rigid_fit.ok()) {
-      outcome.message = "head pose from the matched rigid markers: " + outcome.rigid_fit.message;
-      return outcome;
-    }
     int rigid_matched = 0;
     for (const int m : rigid_) rigid_matched += outcome.point_of_marker[m] >= 0 ? 1 : 0;
-    if (rigid_matched < options_.min_rigid_matches) {
-      message << rigid_matched << " rigid markers matched, " << options_.min_rigid_matches
-              << " needed";
-      outcome.message = message.str();
+    if (!outcome.rigid_fit.ok() || rigid_matched < options_.min_rigid_matches) {
+      if (outcome.rigid_fit.ok()) {
+        message << rigid_matched << " rigid markers matched, " << options_.min_rigid_matches
+                << " needed";
+      } else {
+        message << "head pose from the matched rigid markers: " << outcome.rigid_fit.message;
+      }
+      if (!options_.pose_from_all_matched || outcome.match_count < options_.all_matched_min) {
+        outcome.message = message.str();
+        return outcome;
+      }
+      const HornAlignment all = fit_all_matched(outcome.point_of_marker);
+      if (!all.ok() || all.rms_residual > options_.max_rigid_rms_mm) {
+        message << "; from all " << outcome.match_count << " matched markers: "
+                << (all.ok() ? std::to_string(all.rms_residual) + " mm RMS" : all.message);
+        outcome.message = message.str();
+        return outcome;
+      }
+      outcome.rigid_fit = all;
+      outcome.pose_from_all_matched = true;
+      outcome.ok = true;
       return outcome;
     }
     if (outcome.rigid_fit.rms_residual > options_.max_rigid_rms_mm) {
@@ -434,6 +485,13 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
   result.labelled = true;
   result.tracking_case = served;
   result.message = log;
+  result.pose_from_all_matched = outcome.pose_from_all_matched;
+  if (outcome.pose_from_all_matched) {
+    result.message += std::string(log.empty() ? "" : "; ") + "case " +
+                      std::to_string(static_cast<int>(served)) + ": pose from all " +
+                      std::to_string(outcome.match_count) +
+                      " matched markers (too few rigid markers matched)";
+  }
 
   std::vector<int> point_of_marker = outcome.point_of_marker;
   HornAlignment fit = outcome.rigid_fit;
@@ -457,7 +515,14 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       rigid_added = rigid_added || layout_.markers[m].group == kRigidGroup;
     }
     if (rigid_added) {
-      fit = fit_rigid(point_of_marker);
+      // Fewer than three rigid markers (a pose from all matched markers) give no fit of their
+      // own; the pose stands.
+      std::vector<int> refitted = point_of_marker;
+      const HornAlignment rigid_fit = fit_rigid(refitted);
+      if (rigid_fit.ok()) {
+        fit = rigid_fit;
+        point_of_marker = std::move(refitted);
+      }
       for (int p = 0; p < points; ++p) taken[p] = 0;
       for (const int p : point_of_marker) {
         if (p >= 0) taken[p] = 1;
@@ -793,6 +858,8 @@ void Tracker::Commit(const TrackedFrame& result) {
     }
     good.displacement_in_face[m] = marker.displacement_in_face;
     last_displacement_in_face_[m] = marker.displacement_in_face;
+    if (!result.pose_from_all_matched)
+      anchor_displacement_in_face_[m] = marker.displacement_in_face;
     for (size_t k = 0; k < neighbours_[m].size(); ++k) {
       const TrackedMarker& neighbour = result.markers[neighbours_[m][k]];
       neighbour_displacement_when_seen_[m][k] =

@@ -136,6 +136,15 @@ struct TrackerOptions {
   int min_rigid_matches = 3;
   double max_rigid_rms_mm = 1.5;
   double rigid_outlier_mm = 2.5;
+  // Where fewer rigid markers than that are matched (a camera dark, the head turned from the
+  // others) but the match count is met by at least all_matched_min markers, the pose is Horn's
+  // method on every matched marker at its predicted place in the face frame (neutral plus the
+  // displacement Eq. 2 predicts), held to the same max_rigid_rms_mm, instead of the frame being
+  // discarded. The expression's change since the last frames is then part of the pose's error;
+  // the image refinement (head_pose_refinement.h) corrects it from the rigid markers' single
+  // views.
+  bool pose_from_all_matched = true;
+  int all_matched_min = 8;
   // The final head pose's robust fit to the matched rigid markers.
   RobustHornOptions pose;
 
@@ -175,9 +184,12 @@ struct TrackedFrame {
   // Match count of the case that served (of the last one tried when discarded).
   int match_count = 0;
   int match_threshold = 0;
-  Rigid3 rig_from_face;                // Horn's method on the labelled rigid markers.
-  double pose_rms_mm = 0.0;            // Its RMS residual.
-  int rigid_markers_used = 0;          // In that fit.
+  Rigid3 rig_from_face;        // Horn's method on the labelled rigid markers.
+  double pose_rms_mm = 0.0;    // Its RMS residual.
+  int rigid_markers_used = 0;  // In that fit.
+  // Too few rigid markers: the pose is Horn's method on every matched marker
+  // (TrackerOptions::pose_from_all_matched).
+  bool pose_from_all_matched = false;
   std::vector<TrackedMarker> markers;  // In template order.
   // Per eye (index 0 the subject's left, 1 the right): nullopt unless both lids are labelled.
   std::array<std::optional<EyeStatus>, 2> eyes;
@@ -312,6 +324,11 @@ class Tracker {
   // Per marker: its displacement when last seen, the prediction for a marker lost for longer
   // than the history holds.
   std::vector<Eigen::Vector3d> last_displacement_in_face_;
+  // Per marker: its displacement in the last frame whose pose the rigid markers gave, where a
+  // pose from all matched markers places it. Not the displacements of frames posed that way:
+  // their pose's error would pass into them and from them into the next pose, and the pose
+  // would drift.
+  std::vector<std::optional<Eigen::Vector3d>> anchor_displacement_in_face_;
   TrackingSummary summary_;
 };
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 
 #include "facecap/face/face_model.h"
 #include "facecap/geometry/rotation.h"
@@ -144,6 +145,58 @@ TEST(TrackerTest, TooFewRigidMarkersForATriangleAreHelpedByTheWholeFace) {
   // The four come back under their own names.
   EXPECT_EQ(take.frames[11].CountState(TrackedMarkerState::kMissing), 0);
   EXPECT_EQ(tracker.summary().cases.at(2), 1);
+}
+
+// Frames 12-17 of a smooth motion with a smile coming on show two of the seven rigid markers
+// and every other marker (a camera dark, the head turned from the others).
+TakeScript TwoRigidMarkersForSixFrames(const MarkerTemplate& layout) {
+  TakeScript script;
+  script.rig_from_face = SmoothPose;
+  script.expression = [](int f) {
+    TestExpression expression;
+    expression.smile = std::clamp((f - 8) / 12.0, 0.0, 1.0);
+    return expression;
+  };
+  script.noise_mm = 0.05;
+  const std::vector<int> rigid = layout.RigidIndices();
+  script.hidden = [rigid](int m, int f) {
+    return f >= 12 && f < 18 && std::find(rigid.begin() + 2, rigid.end(), m) != rigid.end();
+  };
+  return script;
+}
+
+TEST(TrackerTest, TwoRigidMarkersAndTheRestOfTheFaceGiveThePoseFromAllMatchedMarkers) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  Tracker tracker(layout, Options());
+  const TakeResult take = RunTake(tracker, TwoRigidMarkersForSixFrames(layout), 24);
+  ExpectAllLabelsRight(take);
+  EXPECT_EQ(tracker.summary().discarded_frames, 0);
+  double worst_deg = 0;
+  for (int f = 12; f < 18; ++f) {
+    const TrackedFrame& frame = take.frames[f];
+    EXPECT_EQ(frame.tracking_case, TrackingCase::kKinematic) << frame.message;
+    EXPECT_NE(frame.message.find("pose from all"), std::string::npos) << frame.message;
+    // The smile's change over a frame is the pose's error: a few hundredths of a degree.
+    const double angle_deg =
+        RotationAngleBetween(frame.rig_from_face.RotationQuaternion(),
+                             take.truth[f].rig_from_face.RotationQuaternion()) *
+        180 / M_PI;
+    EXPECT_LT(angle_deg, 0.3) << "frame " << f;
+    worst_deg = std::max(worst_deg, angle_deg);
+    EXPECT_LT((frame.rig_from_face.translation - take.truth[f].rig_from_face.translation).norm(),
+              0.6)
+        << "frame " << f;
+  }
+  std::cout << "pose from all matched markers: worst rotation error " << worst_deg << " deg\n";
+  // With the rigid markers back, the pose is theirs again.
+  EXPECT_EQ(take.frames[18].message.find("pose from all"), std::string::npos);
+
+  // Without the fallback those frames have no pose.
+  TrackerOptions rigid_only = Options();
+  rigid_only.pose_from_all_matched = false;
+  Tracker strict(layout, rigid_only);
+  RunTake(strict, TwoRigidMarkersForSixFrames(layout), 24);
+  EXPECT_GE(strict.summary().discarded_frames, 1);
 }
 
 TEST(TrackerTest, NoCongruentTriangleWithSupportGoesToCaseThree) {
