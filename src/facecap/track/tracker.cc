@@ -277,50 +277,16 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       static_cast<int>(std::ceil(options_.min_match_fraction * std::min(markers, points))));
   const Prediction prediction = Predict(frame);
 
-  // Horn's method on the matched rigid markers, dropping the worst while it lies off the fit by
-  // more than rigid_outlier_mm: a rigid marker matched to a spurious point must not tilt the
-  // head pose.
-  const auto fit_rigid = [&](std::vector<int>& point_of_marker) {
-    HornAlignment fit;
-    while (true) {
-      std::vector<Eigen::Vector3d> in_face, in_rig;
-      std::vector<int> used;
-      for (const int m : rigid_) {
-        if (point_of_marker[m] < 0) continue;
-        in_face.push_back(neutral_in_face_[m]);
-        in_rig.push_back(points_in_rig[point_of_marker[m]]);
-        used.push_back(m);
-      }
-      fit = AlignHorn(in_face, in_rig);
-      if (!fit.ok() || static_cast<int>(used.size()) <= options_.min_rigid_matches) break;
-      int worst = -1;
-      double worst_error = options_.rigid_outlier_mm;
-      for (size_t i = 0; i < used.size(); ++i) {
-        const double error = (fit.q_from_p * in_face[i] - in_rig[i]).norm();
-        if (error > worst_error) {
-          worst_error = error;
-          worst = used[i];
-        }
-      }
-      if (worst < 0) break;
-      point_of_marker[worst] = -1;
-    }
-    return fit;
-  };
-
-  // Horn's method on every matched marker at its place in the face frame in the last frame
-  // the rigid markers posed (TrackerOptions::pose_from_all_matched), dropping the worst while it
-  // lies off the fit by more than rigid_outlier_mm; the matches themselves are kept.
-  const auto fit_all_matched = [&](const std::vector<int>& point_of_marker) {
-    std::vector<int> used;
-    for (int m = 0; m < markers; ++m) {
-      if (point_of_marker[m] >= 0 && anchor_displacement_in_face_[m]) used.push_back(m);
-    }
+  // Horn's method on the markers `used` (matched, at `in_face(m)` in the face frame), dropping
+  // the worst while it lies off the fit by more than rigid_outlier_mm and more than
+  // min_rigid_matches remain; `used` ends as the markers kept.
+  const auto fit_dropping_worst = [&](std::vector<int>& used, const auto& in_face_of,
+                                      const std::vector<int>& point_of_marker) {
     HornAlignment fit;
     while (true) {
       std::vector<Eigen::Vector3d> in_face, in_rig;
       for (const int m : used) {
-        in_face.push_back(neutral_in_face_[m] + *anchor_displacement_in_face_[m]);
+        in_face.push_back(in_face_of(m));
         in_rig.push_back(points_in_rig[point_of_marker[m]]);
       }
       fit = AlignHorn(in_face, in_rig);
@@ -335,9 +301,38 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
         }
       }
       if (worst == used.size()) break;
-      used.erase(used.begin() + worst);
+      used.erase(used.begin() + static_cast<std::ptrdiff_t>(worst));
     }
     return fit;
+  };
+  // The matched rigid markers at their neutral places: a rigid marker matched to a spurious
+  // point must not tilt the head pose, and loses its match.
+  const auto fit_rigid = [&](std::vector<int>& point_of_marker) {
+    std::vector<int> used;
+    for (const int m : rigid_) {
+      if (point_of_marker[m] >= 0) used.push_back(m);
+    }
+    const std::vector<int> matched = used;
+    const HornAlignment fit = fit_dropping_worst(
+        used, [&](int m) { return neutral_in_face_[m]; }, point_of_marker);
+    for (const int m : matched) {
+      if (std::find(used.begin(), used.end(), m) == used.end()) point_of_marker[m] = -1;
+    }
+    return fit;
+  };
+  // Every matched marker at its place in the face frame in the last frame the rigid markers
+  // posed (TrackerOptions::pose_from_all_matched); the matches themselves are kept.
+  const auto fit_all_matched = [&](const std::vector<int>& point_of_marker) {
+    std::vector<int> used;
+    for (int m = 0; m < markers; ++m) {
+      if (point_of_marker[m] >= 0 && anchor_displacement_in_face_[m]) used.push_back(m);
+    }
+    return fit_dropping_worst(
+        used,
+        [&](int m) {
+          return Eigen::Vector3d(neutral_in_face_[m] + *anchor_displacement_in_face_[m]);
+        },
+        point_of_marker);
   };
 
   // The second hypothesis of every marker and the last frame's distractors, under a pose.
