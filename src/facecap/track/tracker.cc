@@ -277,7 +277,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       static_cast<int>(std::ceil(options_.min_match_fraction * std::min(markers, points))));
   const Prediction prediction = Predict(frame);
 
-  // Horn's method on the markers `used` (matched, at `in_face(m)` in the face frame), dropping
+  // Horn's method on the markers `used` (matched, at in_face_of(m) in the face frame), dropping
   // the worst while it lies off the fit by more than rigid_outlier_mm and more than
   // min_rigid_matches remain; `used` ends as the markers kept.
   const auto fit_dropping_worst = [&](std::vector<int>& used, const auto& in_face_of,
