@@ -251,9 +251,10 @@ void AddDetectCommand(CLI::App& app) {
                    "centroid weights stop growing at this coverage")
       ->capture_default_str();
   detect->add_flag("--rim-fit,!--no-rim-fit", d.rim_fit,
-                   "refine each centre on the marker's rim (an ellipse through the steepest fall "
-                   "of the grey along rays), where the skin beside it is not a plane; "
-                   "--no-rim-fit: the weighted centroid alone");
+                   "refine each centre on the marker's rim (an ellipse through the points, along "
+                   "rays from the centroid, halfway in grey from the marker to the skin beyond "
+                   "it), where the skin beside it is not a plane; --no-rim-fit: the weighted "
+                   "centroid alone");
   detect
       ->add_option("--min-contrast", d.min_contrast,
                    "grey at the centroid minus the background, at least")

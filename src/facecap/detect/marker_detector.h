@@ -97,8 +97,9 @@ struct MarkerDetectorOptions {
   // marker_detector.cc for why).
   double weight_floor = 0.6;
   double weight_saturation = 0.9;
-  // The centre refined on the rim (rim_ellipse_fit.h): an ellipse through the points where the
-  // grey falls fastest, where the background beside the marker is not a plane.
+  // The centre refined on the rim (rim_ellipse_fit.h): an ellipse through the points, along
+  // rays, halfway in grey from the marker to the skin beyond it, for where the background beside
+  // the marker is not a plane.
   bool rim_fit = true;
 
   // Grey-level check at the centroid (paper 3.2), in the marker's direction: the bilinear grey

@@ -1,12 +1,13 @@
 #pragma once
 
-// The centre of a marker's image from its rim (paper 3.2's sub-pixel centroid, refined): the
-// points where the grey falls fastest along rays from the weighted centroid, an ellipse fitted to
+// The centre of a marker's image from its rim (paper 3.2's sub-pixel centroid, refined): along
+// rays from the weighted centroid, the points where the grey crosses the level halfway from the
+// marker's (at the centroid) to the skin's just beyond the rim on that ray; an ellipse fitted to
 // them, and its centre. Where the skin beside a marker is not a plane (a lid or a lip on one side,
 // the dark eye or mouth two pixels beyond), the background that the weighted centroid subtracts
-// is wrong on that side and the centroid moves by up to 0.3 px towards it; the rim stays where the
-// gradient peaks whatever the grey levels on either side of it, because that peak is the disc's
-// edge blurred.
+// is wrong on that side and the centroid moves by up to 0.3 px towards it. A blurred edge crosses
+// the level halfway between the grey levels on its two sides at the edge itself, and each ray
+// reads the skin on its own side.
 
 #include <opencv2/core/mat.hpp>
 
