@@ -1,6 +1,6 @@
 facecap_library(detect SOURCES marker_detector.cc rim_ellipse_fit.cc edge_bits_avx2.cc faint_detections.cc take_marker_detector.cc
                         synthetic_markers.cc detection_accuracy.cc
-                DEPS facecap_util opencv_core opencv_imgproc)
+                DEPS facecap_util Eigen3::Eigen opencv_core opencv_imgproc)
 
 # The slow, clear reference the tests hold the fast detector against; not part of the library.
 if(FACECAP_BUILD_TESTS)

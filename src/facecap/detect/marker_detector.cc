@@ -10,6 +10,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "facecap/detect/bilinear_grey.h"
 #include "facecap/detect/edge_bits_avx2.h"
 #include "facecap/detect/faint_detections.h"
 #include "facecap/detect/rim_ellipse_fit.h"
@@ -764,17 +765,6 @@ double MiddleElement(std::vector<double>& values, std::vector<int>& bins) {
   return values[rank];
 }
 
-double Bilinear(const cv::Mat& grey, double x, double y) {
-  const double cx = std::clamp(x, 0.0, grey.cols - 1.0), cy = std::clamp(y, 0.0, grey.rows - 1.0);
-  const int x0 = std::min(static_cast<int>(cx), grey.cols - 2 < 0 ? 0 : grey.cols - 2);
-  const int y0 = std::min(static_cast<int>(cy), grey.rows - 2 < 0 ? 0 : grey.rows - 2);
-  const int x1 = std::min(x0 + 1, grey.cols - 1), y1 = std::min(y0 + 1, grey.rows - 1);
-  const double fx = cx - x0, fy = cy - y0;
-  const double top = (1 - fx) * grey.at<uint8_t>(y0, x0) + fx * grey.at<uint8_t>(y0, x1);
-  const double bottom = (1 - fx) * grey.at<uint8_t>(y1, x0) + fx * grey.at<uint8_t>(y1, x1);
-  return (1 - fy) * top + fy * bottom;
-}
-
 // Sub-pixel measurement of one candidate region (see MarkerDetectorOptions); false when it fails
 // a check. Reads s.closed over `rect` (which holds the region and its margin) and the filled runs.
 bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Component& component,
@@ -967,7 +957,7 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
       detection.y_px > patch.y1 - 1)
     return false;
 
-  const double centre_grey = Bilinear(grey, detection.x_px, detection.y_px);
+  const double centre_grey = BilinearGrey(grey, detection.x_px, detection.y_px);
   detection.contrast = sign * (centre_grey - (plane_a + plane_b * cu + plane_c * cv));
   detection.grey = centre_grey;
   if (detection.contrast < options.min_contrast) return false;

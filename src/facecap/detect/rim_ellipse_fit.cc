@@ -1,5 +1,7 @@
 #include "facecap/detect/rim_ellipse_fit.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -7,14 +9,15 @@
 #include <opencv2/core.hpp>
 #include <span>
 
+#include "facecap/detect/bilinear_grey.h"
+
 namespace facecap {
 namespace {
 
 // Samples along a ray: kRimSamples, kSampleStepPx apart, centred on the rim that the moments
 // predict in the ray's direction (the moments of the saturated weights put it within a pixel of
 // the rim). The crossing is interpolated linearly between two samples: it lies halfway up the
-// blurred rim, where the profile is straight (its inflection). A fixed pattern, read before
-// anything is decided, so that the reads of all rays overlap in the processor.
+// blurred rim, where the profile is straight (its inflection).
 constexpr int kRimSamples = 5;
 constexpr double kSampleStepPx = 0.5;
 // The skin's level beside the rim is read first kOutsideRimPx beyond the predicted rim, then
@@ -49,57 +52,23 @@ bool Inside(const cv::Mat& grey, double x, double y) {
   return x >= 0 && y >= 0 && x <= grey.cols - 1.001 && y <= grey.rows - 1.001;
 }
 
-// Single precision: the grey levels are 8-bit and the positions within a few hundred pixels.
-inline float Bilinear(const uint8_t* data, size_t stride, float x, float y) {
-  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  const float fx = x - x0, fy = y - y0;
-  const uint8_t* top = data + y0 * stride + x0;
-  const uint8_t* bottom = top + stride;
-  const float upper = top[0] + fx * (top[1] - top[0]);
-  const float lower = bottom[0] + fx * (bottom[1] - bottom[0]);
-  return upper + fy * (lower - upper);
-}
-
-using Conic = std::array<double, 5>;
+using Conic = Eigen::Matrix<double, 5, 1>;
 
 // The conic A x^2 + B x y + C y^2 + D x + E y = 1 through `points` by least squares (the
 // centroid lies inside the rim, so the conic does not pass through the origin and the
-// normalisation by 1 holds), from the normal equations by Cholesky. Written out: 5 unknowns, and
-// the general solvers' set-up costs more than the solve. False where the equations are singular.
+// normalisation by 1 holds), from the normal equations. False where they are singular.
 bool FitConic(std::span<const RimPoint> points, Conic* conic) {
-  double normal[5][5] = {}, right[5] = {};
+  Eigen::Matrix<double, 5, 5> normal = Eigen::Matrix<double, 5, 5>::Zero();
+  Conic right = Conic::Zero();
   for (const RimPoint& p : points) {
-    const double row[5] = {p.x * p.x, p.x * p.y, p.y * p.y, p.x, p.y};
-    for (int i = 0; i < 5; ++i) {
-      right[i] += row[i];
-      for (int j = 0; j <= i; ++j) normal[i][j] += row[i] * row[j];
-    }
+    const Conic row(p.x * p.x, p.x * p.y, p.y * p.y, p.x, p.y);
+    normal.selfadjointView<Eigen::Lower>().rankUpdate(row);
+    right += row;
   }
-  // normal = L L^T, L in the lower triangle.
-  for (int i = 0; i < 5; ++i) {
-    for (int j = 0; j <= i; ++j) {
-      double sum = normal[i][j];
-      for (int k = 0; k < j; ++k) sum -= normal[i][k] * normal[j][k];
-      if (i == j) {
-        if (!(sum > 1e-12 * std::max(1.0, normal[0][0]))) return false;
-        normal[i][i] = std::sqrt(sum);
-      } else {
-        normal[i][j] = sum / normal[j][j];
-      }
-    }
-  }
-  double z[5];
-  for (int i = 0; i < 5; ++i) {
-    double sum = right[i];
-    for (int k = 0; k < i; ++k) sum -= normal[i][k] * z[k];
-    z[i] = sum / normal[i][i];
-  }
-  for (int i = 4; i >= 0; --i) {
-    double sum = z[i];
-    for (int k = i + 1; k < 5; ++k) sum -= normal[k][i] * (*conic)[k];
-    (*conic)[i] = sum / normal[i][i];
-  }
-  return true;
+  const Eigen::LLT<Eigen::Matrix<double, 5, 5>, Eigen::Lower> cholesky(normal);
+  if (cholesky.info() != Eigen::Success) return false;
+  *conic = cholesky.solve(right);
+  return conic->allFinite();
 }
 
 // Distance of a point from the conic, to first order: the conic's value over its gradient.
@@ -133,11 +102,7 @@ bool FitRimEllipseCentre(const cv::Mat& grey, const CentroidMoments& start, Mark
 
   // Per ray: the crossing of the level halfway from the grey at the centroid to the skin's.
   static const RayDirections directions;
-  const uint8_t* data = grey.data;
-  const size_t stride = grey.step[0];
-  const auto grey_at = [&](double x, double y) {
-    return sign * Bilinear(data, stride, static_cast<float>(x), static_cast<float>(y));
-  };
+  const auto grey_at = [&](double x, double y) { return sign * BilinearGrey(grey, x, y); };
   const double inner = grey_at(start.x_px, start.y_px);
   std::array<RimPoint, kRimRays> points;
   int point_count = 0;

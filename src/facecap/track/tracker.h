@@ -138,11 +138,10 @@ struct TrackerOptions {
   double rigid_outlier_mm = 2.5;
   // Where fewer rigid markers than that are matched (a camera dark, the head turned from the
   // others) but the match count is met by at least all_matched_min markers, the pose is Horn's
-  // method on every matched marker at its predicted place in the face frame (neutral plus the
-  // displacement Eq. 2 predicts), held to the same max_rigid_rms_mm, instead of the frame being
-  // discarded. The expression's change since the last frames is then part of the pose's error;
-  // the image refinement (head_pose_refinement.h) corrects it from the rigid markers' single
-  // views.
+  // method on every matched marker at its place in the face frame in the last frame the rigid
+  // markers posed, held to the same max_rigid_rms_mm, instead of the frame being discarded. The
+  // expression's change since that frame is then part of the pose's error; the image refinement
+  // (head_pose_refinement.h) corrects it from the rigid markers' single views where it can.
   bool pose_from_all_matched = true;
   int all_matched_min = 8;
   // The final head pose's robust fit to the matched rigid markers.
