@@ -405,7 +405,9 @@ TEST(MarkerDetector, WindowModeEqualsFullFrameInsideTheWindows) {
       MarkerDetector windowed_detector(options);
       const MarkerDetectionResult windowed =
           windowed_detector.DetectInWindows(scene.image, windows);
-      if (full_frame_share == 0.0) EXPECT_EQ(windowed.components, full.components) << "whole";
+      if (full_frame_share == 0.0) {
+        EXPECT_EQ(windowed.components, full.components) << "whole";
+      }
       ASSERT_EQ(windowed.window_detections.size(), windows.size());
       std::vector<MarkerDetection> expected;
       for (const MarkerDetection& d : full.detections) {
