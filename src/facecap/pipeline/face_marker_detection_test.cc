@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -18,7 +19,9 @@
 namespace facecap {
 namespace {
 
-// The standard take's first second: the still start and the first words.
+// The standard take (its script is timed over its 300 frames: a shorter take moves faster) and
+// its first second, the still start and the first words, rendered.
+constexpr int kTakeFrames = 300;
 constexpr int kFrames = 30;
 constexpr double kFoundPx = 1.0;
 
@@ -26,12 +29,13 @@ TEST(FaceMarkerDetection, TheFastDetectorEqualsTheReferenceOnTheFaceAndFindsItsM
   const Rig rig = StandardTakeRig();
   const FaceModel model = DefaultFaceModel();
   const FacePerformer performer(model);
-  FaceTakeOptions take_options = StandardTakeOptions(rig, kFrames);
+  FaceTakeOptions take_options = StandardTakeOptions(rig, kTakeFrames);
   take_options.show_progress = false;
   FaceTakeRenderer renderer(rig, performer, take_options);
   const MarkerDetectorOptions options;
   MarkerDetector detector(options);
-  int images = 0, visible = 0, found = 0, compared = 0;
+  int images = 0, visible = 0, found = 0, compared = 0, fully_seen = 0;
+  double fully_seen_sum2 = 0;
   for (int frame = 0; frame < kFrames; ++frame) {
     const FaceTakeRenderer::FrameTruth truth = renderer.Render(frame);
     for (size_t camera = 0; camera < truth.images.size(); ++camera) {
@@ -42,12 +46,14 @@ TEST(FaceMarkerDetection, TheFastDetectorEqualsTheReferenceOnTheFaceAndFindsItsM
           continue;
         ++visible;
         const Eigen::Vector2d& centre = truth.centre_px[camera][m];
-        for (const MarkerDetection& d : result.detections) {
-          if (std::hypot(d.x_px - centre.x(), d.y_px - centre.y()) <= kFoundPx) {
-            ++found;
-            break;
-          }
-        }
+        double nearest = kFoundPx;
+        for (const MarkerDetection& d : result.detections)
+          nearest = std::min(nearest, std::hypot(d.x_px - centre.x(), d.y_px - centre.y()));
+        if (nearest == kFoundPx) continue;
+        ++found;
+        if (truth.visible_fraction[camera][m] < 0.95) continue;
+        ++fully_seen;
+        fully_seen_sum2 += nearest * nearest;
       }
       if (frame % 10 != 6) continue;
       const std::vector<MarkerDetection> reference =
@@ -65,11 +71,15 @@ TEST(FaceMarkerDetection, TheFastDetectorEqualsTheReferenceOnTheFaceAndFindsItsM
     }
   }
   const double recall = static_cast<double>(found) / visible;
-  std::printf("%d of %d visible markers found within %.1f px in %d images (%.4f); %d compared\n",
-              found, visible, kFoundPx, images, recall, compared);
-  // Measured: 3458 of 3482 (0.9931). The misses: markers 66-70 deg from face on, and lower-lip
-  // markers joined by the blur to the lit lip.
+  const double fully_seen_rms_px = std::sqrt(fully_seen_sum2 / fully_seen);
+  std::printf(
+      "%d of %d visible markers found within %.1f px in %d images (%.4f), centroid RMS %.4f px "
+      "over the %d fully seen; %d detections compared\n",
+      found, visible, kFoundPx, images, recall, fully_seen_rms_px, fully_seen, compared);
+  // Measured: 3466 of 3496 (0.9914), centroid RMS 0.068 px. The misses: markers 66-70 deg from
+  // face on, and lower-lip markers that the blur joins to the lit lip.
   EXPECT_GT(recall, 0.99);
+  EXPECT_LT(fully_seen_rms_px, 0.08);  // Issue 5's bound.
   EXPECT_GT(compared, 300);
 }
 
