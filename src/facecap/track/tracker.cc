@@ -399,6 +399,13 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     return outcome;
   };
 
+  // Every marker where it is predicted, in the face frame: Cases 2 and 3 register these to the
+  // points, and the knowledge-based recovery looks around them.
+  std::vector<Eigen::Vector3d> expected_in_face(markers);
+  for (int m = 0; m < markers; ++m) {
+    expected_in_face[m] = neutral_in_face_[m] + prediction.displacement_in_face[m];
+  }
+
   std::string log;
   TrackingCase served = TrackingCase::kKinematic;
   // Case 1: the kinematic prediction (Eq. 2).
@@ -408,9 +415,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     // Case 2: the largest congruent triangle between the rigid markers and the points.
     served = TrackingCase::kCongruentTriangle;
     std::vector<Eigen::Vector3d> rigid_in_face;
-    for (const int m : rigid_) {
-      rigid_in_face.push_back(neutral_in_face_[m] + prediction.displacement_in_face[m]);
-    }
+    for (const int m : rigid_) rigid_in_face.push_back(expected_in_face[m]);
     const auto match_under_triangle = [&](const CongruentTriangleMatch& triangle) {
       if (triangle.found()) return match_under(triangle.current_from_reference);
       CaseOutcome none;
@@ -419,27 +424,25 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     };
     outcome = match_under_triangle(
         FindLargestCongruentTriangle(rigid_in_face, points_in_rig, options_.triangle));
-    // Then NOTES.md 4.2's own reference set: every marker labelled in the last labelled frame,
-    // where it is predicted now. A turned head or hair leaves too few rigid markers in view for a
-    // triangle with support, or their few triangles congruent by chance with wrong points; the
-    // whole face has many more triangles, and a pose must then map as many of its markers onto
-    // points as the match threshold asks, which no chance congruence does.
+    // Then NOTES.md 4.2's own reference set, the labelled markers, here every marker where it is
+    // predicted now: those labelled in the last labelled frame and those lost before it (where
+    // the fitted face or their neighbours put them). A turned head or hair leaves too few rigid
+    // markers in view for a triangle with support, or their few triangles congruent by chance
+    // with wrong points; the whole face has many more triangles, and a pose must then map as
+    // many of its markers onto points as the match threshold asks, which no chance congruence
+    // does. After frames in which most of the face was hidden or blurred (a fast turn's peak, a
+    // dark camera), the markers labelled last are too few for that support, and the face is
+    // back. Stress takes 1-5: 3, 10, 4, 5, 6 frames discarded with the labelled markers alone,
+    // 2, 4, 4, 5, 6 with every marker; no identity swaps either way.
     if (!outcome.ok) {
-      std::vector<Eigen::Vector3d> labelled_in_face;
-      for (int m = 0; m < markers; ++m) {
-        if (history_.back().displacement_in_face[m]) {
-          labelled_in_face.push_back(neutral_in_face_[m] + prediction.displacement_in_face[m]);
-        }
-      }
       CongruentTriangleOptions whole_face = options_.triangle;
       whole_face.min_support = std::max(whole_face.min_support, result.match_threshold);
       whole_face.max_reference_points = std::max(whole_face.max_reference_points, markers);
       const std::string rigid_message = outcome.message;
       outcome = match_under_triangle(
-          FindLargestCongruentTriangle(labelled_in_face, points_in_rig, whole_face));
+          FindLargestCongruentTriangle(expected_in_face, points_in_rig, whole_face));
       if (!outcome.ok) {
-        outcome.message =
-            "rigid markers: " + rigid_message + "; all labelled markers: " + outcome.message;
+        outcome.message = "rigid markers: " + rigid_message + "; every marker: " + outcome.message;
       }
     }
   }
@@ -447,10 +450,6 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     log += "; case 2: " + outcome.message;
     // Case 3: the statistic method, refined by assignment ICP.
     served = TrackingCase::kStatistic;
-    std::vector<Eigen::Vector3d> expected_in_face(markers);
-    for (int m = 0; m < markers; ++m) {
-      expected_in_face[m] = neutral_in_face_[m] + prediction.displacement_in_face[m];
-    }
     outcome = CaseOutcome{};
     if (points < 4) {
       outcome.message = "fewer than 4 points";
@@ -544,9 +543,6 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
   }
 
   // Knowledge-based recovery (NOTES.md 4.3) on face-frame positions.
-  const auto expected_in_face = [&](int m) {
-    return Eigen::Vector3d(neutral_in_face_[m] + prediction.displacement_in_face[m]);
-  };
   // Unmatched points within the candidate radius of any of `lost` markers' predictions, nearest
   // first, at most max_candidates; but not a point nearer the prediction of another marker
   // without a point: that is the other marker's, which the group search below may give it (the
@@ -564,10 +560,10 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       if (taken[p]) continue;
       const Eigen::Vector3d in_face = face_from_rig * points_in_rig[p];
       double nearest = radius_mm;
-      for (const int m : lost) nearest = std::min(nearest, (in_face - expected_in_face(m)).norm());
+      for (const int m : lost) nearest = std::min(nearest, (in_face - expected_in_face[m]).norm());
       if (nearest >= radius_mm) continue;
       const bool nearer_another = std::any_of(others.begin(), others.end(), [&](int m) {
-        return (in_face - expected_in_face(m)).norm() < nearest;
+        return (in_face - expected_in_face[m]).norm() < nearest;
       });
       if (!nearer_another) near.push_back({nearest, p});
     }
@@ -607,7 +603,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     if (point_of_marker[eye.inner_canthus] < 0 && point_of_marker[eye.outer_canthus] < 0) continue;
     const auto corner = [&](int canthus) {
       return point_of_marker[canthus] >= 0 ? in_plane(point_of_marker[canthus])
-                                           : ProjectOntoFacePlane(expected_in_face(canthus));
+                                           : ProjectOntoFacePlane(expected_in_face[canthus]);
     };
     const int upper = point_of_marker[eye.upper_lid];
     const int lower = point_of_marker[eye.lower_lid];
@@ -663,7 +659,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     if (!eyes_[e]) continue;
     for (const int lid : {eyes_[e]->upper_lid, eyes_[e]->lower_lid}) {
       if (point_of_marker[lid] >= 0) continue;
-      const Eigen::Vector3d predicted_in_rig = rig_from_face * expected_in_face(lid);
+      const Eigen::Vector3d predicted_in_rig = rig_from_face * expected_in_face[lid];
       const Eigen::Vector3d neutral_in_rig = rig_from_face * neutral_in_face_[lid];
       int near_rays = 0;
       Eigen::Vector3d near_on_ray;
@@ -739,7 +735,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       free_in_face.push_back(face_from_rig * points_in_rig[p]);
     }
     for (const int m : lost) {
-      predicted_in_face.push_back(expected_in_face(m));
+      predicted_in_face.push_back(expected_in_face[m]);
       current.push_back(point_of_marker[m] >= 0 ? free_index[point_of_marker[m]] : -1);
     }
     const LostMarkerGroups groups =

@@ -134,7 +134,7 @@ TEST(TrackerTest, TooFewRigidMarkersForATriangleAreHelpedByTheWholeFace) {
   const MarkerTemplate layout = MakeTestTemplate();
   Tracker tracker(layout, Options());
   // No triangle of the three rigid markers has the support of a fourth; the triangles of every
-  // marker labelled in frame 9 do (NOTES.md 4.2).
+  // marker, where it is predicted, do (NOTES.md 4.2).
   const TakeResult take = RunTake(tracker, JumpWithThreeRigidMarkers(layout), 14);
   ExpectAllLabelsRight(take);
   EXPECT_EQ(take.frames[10].tracking_case, TrackingCase::kCongruentTriangle)
@@ -145,6 +145,31 @@ TEST(TrackerTest, TooFewRigidMarkersForATriangleAreHelpedByTheWholeFace) {
   // The four come back under their own names.
   EXPECT_EQ(take.frames[11].CountState(TrackedMarkerState::kMissing), 0);
   EXPECT_EQ(tracker.summary().cases.at(2), 1);
+}
+
+// The same jump right after two frames in which most of the face was hidden (a hand in front of
+// it, a camera dark): the markers labelled in frame 9 are too few for a triangle's support to reach
+// the match threshold of frame 10, where the whole face is back. Every marker where it is
+// predicted, labelled in frame 9 or not, gives the triangles their support (NOTES.md 4.2).
+TEST(TrackerTest, AJumpAfterMostOfTheFaceWasHiddenIsServedByCaseTwoOverEveryMarker) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  Tracker tracker(layout, Options());
+  TakeScript script = JumpWithThreeRigidMarkers(layout);
+  const std::vector<int> rigid = layout.RigidIndices();
+  const auto jump_hidden = script.hidden;
+  script.hidden = [rigid, jump_hidden](int m, int f) {
+    const bool is_rigid = std::find(rigid.begin(), rigid.end(), m) != rigid.end();
+    return jump_hidden(m, f) || ((f == 8 || f == 9) && !is_rigid && m % 4 != 0);
+  };
+  const TakeResult take = RunTake(tracker, script, 14);
+  ExpectAllLabelsRight(take);
+  const int labelled_in_frame_9 =
+      layout.size() - take.frames[9].CountState(TrackedMarkerState::kMissing);
+  EXPECT_LT(labelled_in_frame_9, take.frames[10].match_threshold);
+  EXPECT_EQ(take.frames[10].tracking_case, TrackingCase::kCongruentTriangle)
+      << take.frames[10].message;
+  EXPECT_EQ(take.frames[10].CountState(TrackedMarkerState::kMissing), 4);
+  EXPECT_EQ(tracker.summary().discarded_frames, 0);
 }
 
 // Frames 12-17 of a smooth motion with a smile coming on show two of the seven rigid markers
@@ -219,7 +244,7 @@ TEST(TrackerTest, NoCongruentTriangleWithSupportGoesToCaseThree) {
   EXPECT_EQ(take.frames[10].tracking_case, TrackingCase::kStatistic) << take.frames[10].message;
   EXPECT_NE(take.frames[10].message.find("case 2: rigid markers: "), std::string::npos)
       << take.frames[10].message;
-  EXPECT_NE(take.frames[10].message.find("all labelled markers: "), std::string::npos)
+  EXPECT_NE(take.frames[10].message.find("every marker: "), std::string::npos)
       << take.frames[10].message;
   EXPECT_EQ(take.frames[10].CountState(TrackedMarkerState::kMissing), 4);
   EXPECT_EQ(take.frames[11].CountState(TrackedMarkerState::kMissing), 0);
