@@ -399,23 +399,26 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     return outcome;
   };
 
-  // Every marker where it is predicted, in the face frame: Cases 2 and 3 register these to the
-  // points, and the knowledge-based recovery looks around them.
-  std::vector<Eigen::Vector3d> expected_in_face(markers);
-  for (int m = 0; m < markers; ++m) {
-    expected_in_face[m] = neutral_in_face_[m] + prediction.displacement_in_face[m];
-  }
-
   std::string log;
   TrackingCase served = TrackingCase::kKinematic;
   // Case 1: the kinematic prediction (Eq. 2).
   CaseOutcome outcome = match_under(prediction.rig_from_face);
+  // Cases 2 and 3 register the markers, in the face frame, where they were in the last labelled
+  // frame (those lost before it where they are predicted) to the points. They serve where Eq. 2
+  // failed: a sudden turn, or frames after the blurred peak of a fast turn, whose displacements
+  // Eq. 2's finite differences extrapolate with their noise tripled, while the expression has
+  // changed little in those few frames. Stress takes 1-5, with Eq. 2's displacements instead:
+  // 2, 4, 4, 5, 6 frames discarded against 0, 1, 1, 2, 1.
+  std::vector<Eigen::Vector3d> held_in_face;
   if (!outcome.ok) {
     log = "case 1: " + outcome.message;
+    for (int m = 0; m < markers; ++m) {
+      held_in_face.push_back(neutral_in_face_[m] + prediction.held_displacement_in_face[m]);
+    }
     // Case 2: the largest congruent triangle between the rigid markers and the points.
     served = TrackingCase::kCongruentTriangle;
     std::vector<Eigen::Vector3d> rigid_in_face;
-    for (const int m : rigid_) rigid_in_face.push_back(expected_in_face[m]);
+    for (const int m : rigid_) rigid_in_face.push_back(held_in_face[m]);
     const auto match_under_triangle = [&](const CongruentTriangleMatch& triangle) {
       if (triangle.found()) return match_under(triangle.current_from_reference);
       CaseOutcome none;
@@ -424,15 +427,15 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     };
     outcome = match_under_triangle(
         FindLargestCongruentTriangle(rigid_in_face, points_in_rig, options_.triangle));
-    // Then NOTES.md 4.2's own reference set, the labelled markers, here every marker where it is
-    // predicted now: those labelled in the last labelled frame and those lost before it (where
-    // the fitted face or their neighbours put them). A turned head or hair leaves too few rigid
-    // markers in view for a triangle with support, or their few triangles congruent by chance
-    // with wrong points; the whole face has many more triangles, and a pose must then map as
-    // many of its markers onto points as the match threshold asks, which no chance congruence
-    // does. After frames in which most of the face was hidden or blurred (a fast turn's peak, a
-    // dark camera), the markers labelled last are too few for that support, and the face is
-    // back. Stress takes 1-5: 3, 10, 4, 5, 6 frames discarded with the labelled markers alone,
+    // Then NOTES.md 4.2's own reference set, the labelled markers, here every marker: those
+    // labelled in the last labelled frame and those lost before it (where the fitted face or their
+    // neighbours put them). A turned head or hair leaves too few rigid markers in view for a
+    // triangle with support, or their few triangles congruent by chance with wrong points; the
+    // whole face has many more triangles, and a pose must then map as many of its markers onto
+    // points as the match threshold asks, which no chance congruence does. After frames in which
+    // most of the face was hidden or blurred (a fast turn's peak, a dark camera), the markers
+    // labelled last are too few for that support, and the face is back. Stress takes 1-5, with
+    // the displacements of Eq. 2: 3, 10, 4, 5, 6 frames discarded with the labelled markers alone,
     // 2, 4, 4, 5, 6 with every marker; no identity swaps either way.
     if (!outcome.ok) {
       CongruentTriangleOptions whole_face = options_.triangle;
@@ -440,7 +443,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       whole_face.max_reference_points = std::max(whole_face.max_reference_points, markers);
       const std::string rigid_message = outcome.message;
       outcome = match_under_triangle(
-          FindLargestCongruentTriangle(expected_in_face, points_in_rig, whole_face));
+          FindLargestCongruentTriangle(held_in_face, points_in_rig, whole_face));
       if (!outcome.ok) {
         outcome.message = "rigid markers: " + rigid_message + "; every marker: " + outcome.message;
       }
@@ -455,12 +458,12 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       outcome.message = "fewer than 4 points";
     } else {
       const StatisticAlignment statistic = AlignStatisticNear(
-          expected_in_face, points_in_rig, prediction.rig_from_face, options_.statistic);
+          held_in_face, points_in_rig, prediction.rig_from_face, options_.statistic);
       if (!statistic.ok()) {
         outcome.message = "statistic method: " + statistic.message;
       } else {
         const AssignmentIcpResult icp = RegisterByAssignment(
-            expected_in_face, points_in_rig, statistic.q_from_p, options_.statistic_icp);
+            held_in_face, points_in_rig, statistic.q_from_p, options_.statistic_icp);
         if (icp.ok) {
           outcome = match_under(icp.rig_from_face);
         } else {
@@ -542,7 +545,12 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     if (point_of_marker[m] >= 0) states[m] = TrackedMarkerState::kMeasured;
   }
 
-  // Knowledge-based recovery (NOTES.md 4.3) on face-frame positions.
+  // Knowledge-based recovery (NOTES.md 4.3) on face-frame positions, around every marker's
+  // prediction.
+  std::vector<Eigen::Vector3d> expected_in_face(markers);
+  for (int m = 0; m < markers; ++m) {
+    expected_in_face[m] = neutral_in_face_[m] + prediction.displacement_in_face[m];
+  }
   // Unmatched points within the candidate radius of any of `lost` markers' predictions, nearest
   // first, at most max_candidates; but not a point nearer the prediction of another marker
   // without a point: that is the other marker's, which the group search below may give it (the

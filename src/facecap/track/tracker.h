@@ -13,9 +13,10 @@
 //          marker took then are expected again as distractors in the same assignment;
 //  Case 2: when the match count is below the threshold, the pose from the largest congruent
 //          triangle between the template's rigid markers and the points, then match again; when
-//          that fails, the same between every marker where it is predicted (the paper's
-//          reference set, the labelled markers, NOTES.md 4.2, with those lost before the last
-//          labelled frame) and the points, with a support of the match threshold;
+//          that fails, the same between every marker (the paper's reference set, the labelled
+//          markers, NOTES.md 4.2, with those lost before the last labelled frame) and the
+//          points, with a support of the match threshold; Cases 2 and 3 take the markers where
+//          they were in the last labelled frame (Eq. 2 has just failed);
 //  Case 3: when that fails too, the pose from the statistic method (refined by assignment ICP,
 //          point_registration.h), then match again;
 //  otherwise the frame is discarded and tracking goes on from the last good state.

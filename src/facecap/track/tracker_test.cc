@@ -172,6 +172,26 @@ TEST(TrackerTest, AJumpAfterMostOfTheFaceWasHiddenIsServedByCaseTwoOverEveryMark
   EXPECT_EQ(tracker.summary().discarded_frames, 0);
 }
 
+// The same jump the frame after the face moved at once into a full expression (frame 9): Eq. 2
+// extrapolates that step, which stops, to 2.5 times its size, and would put the markers that
+// moved millimetres off, beyond the triangle search's support radius. Cases 2 and 3 register the
+// markers where they were in the last labelled frame.
+TEST(TrackerTest, AJumpRightAfterTheFaceMovedFastIsServedByCaseTwoFromTheLastLabelledFace) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  Tracker tracker(layout, Options());
+  TakeScript script = JumpWithThreeRigidMarkers(layout);
+  script.expression = [](int f) {
+    TestExpression expression;
+    expression.smile = expression.mouth_open = expression.brow_raise = f >= 9 ? 1.0 : 0.0;
+    return expression;
+  };
+  const TakeResult take = RunTake(tracker, script, 14);
+  EXPECT_EQ(take.wrong_labels, 0);
+  EXPECT_EQ(take.frames[10].tracking_case, TrackingCase::kCongruentTriangle)
+      << take.frames[10].message;
+  EXPECT_EQ(tracker.summary().discarded_frames, 0);
+}
+
 // Frames 12-17 of a smooth motion with a smile coming on show two of the seven rigid markers
 // and every other marker (a camera dark, the head turned from the others).
 TakeScript TwoRigidMarkersForSixFrames(const MarkerTemplate& layout) {
