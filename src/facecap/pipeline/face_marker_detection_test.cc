@@ -5,10 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 
+#include "facecap/detect/detection_accuracy.h"
 #include "facecap/detect/marker_detector.h"
 #include "facecap/detect/reference_marker_detector.h"
 #include "facecap/face/face_model.h"
@@ -34,27 +33,24 @@ TEST(FaceMarkerDetection, TheFastDetectorEqualsTheReferenceOnTheFaceAndFindsItsM
   FaceTakeRenderer renderer(rig, performer, take_options);
   const MarkerDetectorOptions options;
   MarkerDetector detector(options);
-  int images = 0, visible = 0, found = 0, compared = 0, fully_seen = 0;
-  double fully_seen_sum2 = 0;
+  // Nearest first, one to one, as facecap detect --evaluate holds a take's detections.
+  DetectionAccuracyOptions accuracy_options;
+  accuracy_options.match_radius_px = kFoundPx;
+  DetectionAccuracyEvaluator evaluator(accuracy_options);
+  int compared = 0;
   for (int frame = 0; frame < kFrames; ++frame) {
     const FaceTakeRenderer::FrameTruth truth = renderer.Render(frame);
     for (size_t camera = 0; camera < truth.images.size(); ++camera) {
-      ++images;
       const MarkerDetectionResult result = detector.Detect(truth.images[camera]);
+      std::vector<TruthProjection> projections;
       for (size_t m = 0; m < truth.centre_px[camera].size(); ++m) {
-        if (!IsVisible(truth.visible_fraction[camera][m], truth.view_angle_deg[camera][m]))
-          continue;
-        ++visible;
-        const Eigen::Vector2d& centre = truth.centre_px[camera][m];
-        double nearest = kFoundPx;
-        for (const MarkerDetection& d : result.detections)
-          nearest = std::min(nearest, std::hypot(d.x_px - centre.x(), d.y_px - centre.y()));
-        if (nearest == kFoundPx) continue;
-        ++found;
-        if (truth.visible_fraction[camera][m] < 0.95) continue;
-        ++fully_seen;
-        fully_seen_sum2 += nearest * nearest;
+        const double fraction = truth.visible_fraction[camera][m];
+        projections.push_back({truth.centre_px[camera][m].x(), truth.centre_px[camera][m].y(),
+                               fraction, IsVisible(fraction, truth.view_angle_deg[camera][m])});
       }
+      std::vector<DetectedPoint> detected;
+      for (const MarkerDetection& d : result.detections) detected.push_back({d.x_px, d.y_px});
+      evaluator.AddImage(projections, detected);
       if (frame % 10 != 6) continue;
       const std::vector<MarkerDetection> reference =
           ReferenceDetectMarkers(truth.images[camera], options);
@@ -70,16 +66,16 @@ TEST(FaceMarkerDetection, TheFastDetectorEqualsTheReferenceOnTheFaceAndFindsItsM
       compared += static_cast<int>(reference.size());
     }
   }
-  const double recall = static_cast<double>(found) / visible;
-  const double fully_seen_rms_px = std::sqrt(fully_seen_sum2 / fully_seen);
+  const DetectionAccuracy accuracy = evaluator.Result();
   std::printf(
       "%d of %d visible markers found within %.1f px in %d images (%.4f), centroid RMS %.4f px "
       "over the %d fully seen; %d detections compared\n",
-      found, visible, kFoundPx, images, recall, fully_seen_rms_px, fully_seen, compared);
+      accuracy.visible_found, accuracy.visible, kFoundPx, accuracy.images, accuracy.recall,
+      accuracy.full_rms_px, accuracy.full_matched, compared);
   // Measured: 3466 of 3496 (0.9914), centroid RMS 0.068 px. The misses: markers 66-70 deg from
   // face on, and lower-lip markers that the blur joins to the lit lip.
-  EXPECT_GT(recall, 0.99);
-  EXPECT_LT(fully_seen_rms_px, 0.08);  // Issue 5's bound.
+  EXPECT_GT(accuracy.recall, 0.99);
+  EXPECT_LT(accuracy.full_rms_px, 0.08);  // Issue 5's bound.
   EXPECT_GT(compared, 300);
 }
 

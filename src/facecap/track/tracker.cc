@@ -545,12 +545,10 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     if (point_of_marker[m] >= 0) states[m] = TrackedMarkerState::kMeasured;
   }
 
-  // Knowledge-based recovery (NOTES.md 4.3) on face-frame positions, around every marker's
-  // prediction.
-  std::vector<Eigen::Vector3d> expected_in_face(markers);
-  for (int m = 0; m < markers; ++m) {
-    expected_in_face[m] = neutral_in_face_[m] + prediction.displacement_in_face[m];
-  }
+  // Knowledge-based recovery (NOTES.md 4.3) on face-frame positions.
+  const auto expected_in_face = [&](int m) {
+    return Eigen::Vector3d(neutral_in_face_[m] + prediction.displacement_in_face[m]);
+  };
   // Unmatched points within the candidate radius of any of `lost` markers' predictions, nearest
   // first, at most max_candidates; but not a point nearer the prediction of another marker
   // without a point: that is the other marker's, which the group search below may give it (the
@@ -568,10 +566,10 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       if (taken[p]) continue;
       const Eigen::Vector3d in_face = face_from_rig * points_in_rig[p];
       double nearest = radius_mm;
-      for (const int m : lost) nearest = std::min(nearest, (in_face - expected_in_face[m]).norm());
+      for (const int m : lost) nearest = std::min(nearest, (in_face - expected_in_face(m)).norm());
       if (nearest >= radius_mm) continue;
       const bool nearer_another = std::any_of(others.begin(), others.end(), [&](int m) {
-        return (in_face - expected_in_face[m]).norm() < nearest;
+        return (in_face - expected_in_face(m)).norm() < nearest;
       });
       if (!nearer_another) near.push_back({nearest, p});
     }
@@ -611,7 +609,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     if (point_of_marker[eye.inner_canthus] < 0 && point_of_marker[eye.outer_canthus] < 0) continue;
     const auto corner = [&](int canthus) {
       return point_of_marker[canthus] >= 0 ? in_plane(point_of_marker[canthus])
-                                           : ProjectOntoFacePlane(expected_in_face[canthus]);
+                                           : ProjectOntoFacePlane(expected_in_face(canthus));
     };
     const int upper = point_of_marker[eye.upper_lid];
     const int lower = point_of_marker[eye.lower_lid];
@@ -667,7 +665,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     if (!eyes_[e]) continue;
     for (const int lid : {eyes_[e]->upper_lid, eyes_[e]->lower_lid}) {
       if (point_of_marker[lid] >= 0) continue;
-      const Eigen::Vector3d predicted_in_rig = rig_from_face * expected_in_face[lid];
+      const Eigen::Vector3d predicted_in_rig = rig_from_face * expected_in_face(lid);
       const Eigen::Vector3d neutral_in_rig = rig_from_face * neutral_in_face_[lid];
       int near_rays = 0;
       Eigen::Vector3d near_on_ray;
@@ -743,7 +741,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       free_in_face.push_back(face_from_rig * points_in_rig[p]);
     }
     for (const int m : lost) {
-      predicted_in_face.push_back(expected_in_face[m]);
+      predicted_in_face.push_back(expected_in_face(m));
       current.push_back(point_of_marker[m] >= 0 ? free_index[point_of_marker[m]] : -1);
     }
     const LostMarkerGroups groups =
