@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <opencv2/core.hpp>
 #include <span>
@@ -56,15 +57,36 @@ using Conic = Eigen::Matrix<double, 5, 1>;
 
 // The conic A x^2 + B x y + C y^2 + D x + E y = 1 through `points` by least squares (the
 // centroid lies inside the rim, so the conic does not pass through the origin and the
-// normalisation by 1 holds), from the normal equations. False where they are singular.
+// normalisation by 1 holds), from the normal equations. False where they are singular. The
+// normal matrix holds only 12 distinct monomial sums; accumulating those, rather than a rank
+// update of the 5x5 matrix per point, is what makes the fit cheap beside the rays' samples.
 bool FitConic(std::span<const RimPoint> points, Conic* conic) {
-  Eigen::Matrix<double, 5, 5> normal = Eigen::Matrix<double, 5, 5>::Zero();
-  Conic right = Conic::Zero();
+  double x4 = 0, x3y = 0, x2y2 = 0, xy3 = 0, y4 = 0, x3 = 0, x2y = 0, xy2 = 0, y3 = 0, x2 = 0,
+         xy = 0, y2 = 0, x1 = 0, y1 = 0;
   for (const RimPoint& p : points) {
-    const Conic row(p.x * p.x, p.x * p.y, p.y * p.y, p.x, p.y);
-    normal.selfadjointView<Eigen::Lower>().rankUpdate(row);
-    right += row;
+    const double xx = p.x * p.x, xy_ = p.x * p.y, yy = p.y * p.y;
+    x4 += xx * xx;
+    x3y += xx * xy_;
+    x2y2 += xx * yy;
+    xy3 += xy_ * yy;
+    y4 += yy * yy;
+    x3 += xx * p.x;
+    x2y += xx * p.y;
+    xy2 += p.x * yy;
+    y3 += yy * p.y;
+    x2 += xx;
+    xy += xy_;
+    y2 += yy;
+    x1 += p.x;
+    y1 += p.y;
   }
+  Eigen::Matrix<double, 5, 5> normal;
+  normal << x4, x3y, x2y2, x3, x2y,  //
+      x3y, x2y2, xy3, x2y, xy2,      //
+      x2y2, xy3, y4, xy2, y3,        //
+      x3, x2y, xy2, x2, xy,          //
+      x2y, xy2, y3, xy, y2;
+  const Conic right(x2, xy, y2, x1, y1);
   const Eigen::LLT<Eigen::Matrix<double, 5, 5>, Eigen::Lower> cholesky(normal);
   if (cholesky.info() != Eigen::Success) return false;
   *conic = cholesky.solve(right);
@@ -100,43 +122,68 @@ bool FitRimEllipseCentre(const cv::Mat& grey, const CentroidMoments& start, Mark
   const double iuu = start.vv / (4 * det), iuv = -start.uv / (4 * det), ivv = start.uu / (4 * det);
   const double sign = polarity == MarkerPolarity::kBright ? 1.0 : -1.0;
 
-  // Per ray: the crossing of the level halfway from the grey at the centroid to the skin's.
+  // Per ray: the crossing of the level halfway from the grey at the centroid to the skin's. The
+  // rays' samples are read first, all of them, and the crossings found after: the crossing's
+  // place varies from ray to ray, and the branches that find it would otherwise stall the reads
+  // of the next ray (a fifth of the fit's time).
   static const RayDirections directions;
-  const auto grey_at = [&](double x, double y) { return sign * BilinearGrey(grey, x, y); };
-  const double inner = grey_at(start.x_px, start.y_px);
-  std::array<RimPoint, kRimRays> points;
-  int point_count = 0;
+  // Every sample lies on a ray checked to be inside the image.
+  const auto grey_at = [&](double x, double y) { return sign * BilinearGreyInside(grey, x, y); };
+  const double inner = sign * BilinearGrey(grey, start.x_px, start.y_px);
+  struct Ray {
+    double dx = 0, dy = 0, t_begin = 0;
+    std::array<double, kRimSamples> samples;
+    double skin = 0;  // The grey kOutsideRimPx beyond the predicted rim.
+  };
+  std::array<Ray, kRimRays> rays;
+  int ray_count = 0;
   for (int k = 0; k < kRimRays; ++k) {
-    const double dx = directions.dx[k], dy = directions.dy[k];
+    Ray& ray = rays[ray_count];
+    ray.dx = directions.dx[k];
+    ray.dy = directions.dy[k];
+    const double dx = ray.dx, dy = ray.dy;
     const double radius = 1 / std::sqrt(iuu * dx * dx + 2 * iuv * dx * dy + ivv * dy * dy);
-    const double t_begin = std::max(0.0, radius - 0.5 * (kRimSamples - 1) * kSampleStepPx);
+    ray.t_begin = std::max(0.0, radius - 0.5 * (kRimSamples - 1) * kSampleStepPx);
     const double t_out = radius + kOutsideRimPx;
-    if (!Inside(grey, start.x_px + t_begin * dx, start.y_px + t_begin * dy) ||
+    if (!Inside(grey, start.x_px + ray.t_begin * dx, start.y_px + ray.t_begin * dy) ||
         !Inside(grey, start.x_px + t_out * dx, start.y_px + t_out * dy))
       continue;
-    std::array<double, kRimSamples> samples;
     for (int i = 0; i < kRimSamples; ++i) {
-      const double t = t_begin + i * kSampleStepPx;
-      samples[i] = grey_at(start.x_px + t * dx, start.y_px + t * dy);
+      const double t = ray.t_begin + i * kSampleStepPx;
+      ray.samples[i] = grey_at(start.x_px + t * dx, start.y_px + t * dy);
     }
-    // The crossing of the level halfway from `inner` to the grey at t_skin, or -1.
-    const auto crossing = [&](double t_skin) {
-      const double skin = grey_at(start.x_px + t_skin * dx, start.y_px + t_skin * dy);
-      if (inner - skin < kMinRimStep) return -1.0;
-      const double level = 0.5 * (inner + skin);
-      int i = 1;
-      while (i < kRimSamples && !(samples[i] < level && samples[i - 1] >= level)) ++i;
-      if (i == kRimSamples) return -1.0;
-      return t_begin +
-             (i - 1 + (samples[i - 1] - level) / (samples[i - 1] - samples[i])) * kSampleStepPx;
-    };
-    const double first = crossing(t_out);
-    if (first < 0 || !Inside(grey, start.x_px + (first + kSkinBeyondRimPx) * dx,
-                             start.y_px + (first + kSkinBeyondRimPx) * dy))
-      continue;
-    const double t = crossing(first + kSkinBeyondRimPx);
+    ray.skin = grey_at(start.x_px + t_out * dx, start.y_px + t_out * dy);
+    ++ray_count;
+  }
+  // The crossing of the level halfway from `inner` to `skin` along a ray, or -1.
+  const auto crossing = [&](const Ray& ray, double skin) {
+    if (inner - skin < kMinRimStep) return -1.0;
+    const double level = 0.5 * (inner + skin);
+    int i = 1;
+    while (i < kRimSamples && !(ray.samples[i] < level && ray.samples[i - 1] >= level)) ++i;
+    if (i == kRimSamples) return -1.0;
+    return ray.t_begin +
+           (i - 1 + (ray.samples[i - 1] - level) / (ray.samples[i - 1] - ray.samples[i])) *
+               kSampleStepPx;
+  };
+  // The skin's grey kSkinBeyondRimPx beyond each ray's first crossing (NaN: none), then the
+  // crossing again from it.
+  std::array<double, kRimRays> skin_beyond;
+  for (int r = 0; r < ray_count; ++r) {
+    const Ray& ray = rays[r];
+    const double first = crossing(ray, ray.skin);
+    const double x = start.x_px + (first + kSkinBeyondRimPx) * ray.dx;
+    const double y = start.y_px + (first + kSkinBeyondRimPx) * ray.dy;
+    skin_beyond[r] =
+        first >= 0 && Inside(grey, x, y) ? grey_at(x, y) : std::numeric_limits<double>::quiet_NaN();
+  }
+  std::array<RimPoint, kRimRays> points;
+  int point_count = 0;
+  for (int r = 0; r < ray_count; ++r) {
+    if (std::isnan(skin_beyond[r])) continue;
+    const double t = crossing(rays[r], skin_beyond[r]);
     if (t < 0) continue;
-    points[point_count++] = {t * dx, t * dy};
+    points[point_count++] = {t * rays[r].dx, t * rays[r].dy};
   }
   if (point_count < kMinRimPoints) return false;
 
