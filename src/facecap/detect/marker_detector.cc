@@ -133,13 +133,30 @@ int FindBit(const uint64_t* row, int n, int from, bool value) {
   return std::min(q * 64 + std::countr_zero(word), n);
 }
 
-// Appends the runs of set bits of a row of `n` pixels to `runs`.
+// Appends the runs of set bits of a row of `n` pixels (bits past n zero) to `runs`. A run starts
+// or ends where a bit differs from the one before it: the set bits of row ^ (row << 1) mark the
+// transitions, a word at a time.
 void ExtractRuns(const uint64_t* row, int n, std::vector<Run>& runs) {
-  for (int x = FindBit(row, n, 0, true); x < n;) {
-    const int end = FindBit(row, n, x, false);
-    runs.push_back({x, end});
-    x = FindBit(row, n, end, true);
+  const int words = (n + 63) >> 6;
+  uint64_t carry = 0;  // The last bit of the word before.
+  bool inside = false;
+  int start = 0;
+  for (int q = 0; q < words; ++q) {
+    const uint64_t word = row[q];
+    uint64_t transitions = word ^ ((word << 1) | carry);
+    carry = word >> 63;
+    while (transitions != 0) {
+      const int x = q * 64 + std::countr_zero(transitions);
+      transitions &= transitions - 1;
+      if (inside) {
+        runs.push_back({start, x});
+      } else {
+        start = x;
+      }
+      inside = !inside;
+    }
   }
+  if (inside) runs.push_back({start, n});
 }
 
 // ORs n bytes of 0 or 1 (readable up to the next multiple of 8) into a bit row from pixel `pos`.
@@ -221,7 +238,7 @@ struct MarkerDetector::Scratch {
 
   // Bit masks over a measured region's patch (MeasureComponent).
   std::vector<RingPixel> ring_pixels;
-  std::vector<double> residuals;
+  std::vector<double> residuals, ring_residuals;
   std::vector<int> bins;
   std::vector<uint64_t> mask_self, mask_other, mask_grown, mask_outer, mask_near_other, mask_tmp;
   // Window mode: every region measured in this call, by key (nullopt: rejected).
@@ -454,42 +471,48 @@ void FindHoles(const std::vector<uint64_t>& mask, const PixelRect& rect, int ima
   s.bg_row_begin[h] = static_cast<int>(s.bg_runs.size());
   const int bg_count = static_cast<int>(s.bg_runs.size());
   s.bg_parent.resize(bg_count);
-  for (int i = 0; i < bg_count; ++i) s.bg_parent[i] = i;
+  int* parent = s.bg_parent.data();
+  const Run* runs = s.bg_runs.data();
+  for (int i = 0; i < bg_count; ++i) parent[i] = i;
+  // Overlapping runs of consecutive rows join: each pair found by advancing the run that ends
+  // first (no branch on which), a run's first overlap joining it to the region above directly.
   for (int j = 1; j < h; ++j) {
     int a = s.bg_row_begin[j - 1], b = s.bg_row_begin[j];
     const int a_end = s.bg_row_begin[j], b_end = s.bg_row_begin[j + 1];
     while (a < a_end && b < b_end) {
-      const Run& ra = s.bg_runs[a];
-      const Run& rb = s.bg_runs[b];
-      if (ra.x1 <= ra.x0 || ra.x1 <= rb.x0) {
-        ++a;
-      } else if (rb.x1 <= rb.x0 || rb.x1 <= ra.x0) {
-        ++b;
-      } else {
-        Unite(s.bg_parent, a, b);
-        if (ra.x1 < rb.x1) {
-          ++a;
+      const Run ra = runs[a], rb = runs[b];
+      if (std::max(ra.x0, rb.x0) < std::min(ra.x1, rb.x1)) {
+        if (parent[b] == b) {
+          parent[b] = FindRoot(s.bg_parent, a);  // Smaller than b: labels follow raster order.
         } else {
-          ++b;
+          Unite(s.bg_parent, a, b);
         }
       }
+      const bool a_ends_first = ra.x1 < rb.x1;
+      a += a_ends_first;
+      b += !a_ends_first;
     }
   }
   s.bg_area.assign(bg_count, 0);
   s.bg_touches.assign(bg_count, 0);
   s.bg_touches_any.assign(bg_count, 0);
+  // Raw pointers: the byte stores would otherwise make the compiler reload every vector's data.
+  int* area = s.bg_area.data();
+  uint8_t* touches = s.bg_touches.data();
+  uint8_t* touches_any = s.bg_touches_any.data();
   for (int j = 0; j < h; ++j) {
     const bool row_touches = (j == 0 && top_inside) || (j == h - 1 && bottom_inside);
+    const bool row_edge = j == 0 || j == h - 1;
     for (int k = s.bg_row_begin[j]; k < s.bg_row_begin[j + 1]; ++k) {
-      const Run& run = s.bg_runs[k];
-      if (run.x1 <= run.x0) continue;
-      // Every run points at its root from here on: later passes read s.bg_parent directly.
+      const Run run = runs[k];
+      // Every run points at its root from here on: later passes read s.bg_parent directly. An
+      // empty run is a region of its own, of no area.
       const int root = FindRoot(s.bg_parent, k);
-      s.bg_parent[k] = root;
-      s.bg_area[root] += run.x1 - run.x0;
-      if (row_touches || (run.x0 == 0 && left_inside) || (run.x1 == w && right_inside))
-        s.bg_touches[root] = 1;
-      if (j == 0 || j == h - 1 || run.x0 == 0 || run.x1 == w) s.bg_touches_any[root] = 1;
+      parent[k] = root;
+      area[root] += run.x1 - run.x0;
+      const bool first = run.x0 == 0, last = run.x1 == w;
+      touches[root] |= row_touches | (first & left_inside) | (last & right_inside);
+      touches_any[root] |= row_edge | first | last;
     }
   }
   s.bg_hole.resize(bg_count);
@@ -865,30 +888,49 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
   // ring would tilt the plane and shift the centroid towards it).
   std::vector<RingPixel>& ring_pixels = s.ring_pixels;
   ring_pixels.clear();
+  // The sums in u of each row first, then their share of the sums in v: fewer products per
+  // pixel, the same integers.
   PlaneSums sums;
   for (int j = 0; j < ph; ++j) {
     const uint8_t* pixels = grey.ptr<uint8_t>(patch.y0 + j) + patch.x0;
     const size_t row = static_cast<size_t>(j) * ms;
     const int v = patch.y0 + j - oy;
+    int64_t n = 0, su = 0, suu = 0, si = 0, sui = 0;
     for (int q = 0; q < ms - 1; ++q) {
       uint64_t bits = outer[row + q] & ~grown[row + q] & ~near_other[row + q];
       while (bits != 0) {
         const int i = q * 64 + std::countr_zero(bits);
         bits &= bits - 1;
-        ring_pixels.push_back({patch.x0 + i - ox, v, pixels[i]});
-        sums.Add(ring_pixels.back(), 1);
+        const int u = patch.x0 + i - ox, value = pixels[i];
+        ring_pixels.push_back({u, v, value});
+        ++n;
+        su += u;
+        suu += u * u;
+        si += value;
+        sui += u * value;
       }
     }
+    sums.n += n;
+    sums.su += su;
+    sums.sv += n * v;
+    sums.suu += suu;
+    sums.suv += su * v;
+    sums.svv += n * v * v;
+    sums.si += si;
+    sums.sui += sui;
+    sums.svi += si * v;
   }
   if (ring_pixels.empty()) return false;
   const Plane first = sums.Solve();
-  const auto residual = [&](const RingPixel& p) { return std::abs(p.value - first.At(p.u, p.v)); };
-  s.residuals.clear();
-  for (const RingPixel& p : ring_pixels) s.residuals.push_back(residual(p));
+  // Each residual twice: in the ring's order for the test, and reordered by the median.
+  s.ring_residuals.clear();
+  for (const RingPixel& p : ring_pixels)
+    s.ring_residuals.push_back(std::abs(p.value - first.At(p.u, p.v)));
+  s.residuals.assign(s.ring_residuals.begin(), s.ring_residuals.end());
   // 1.4826 x the median absolute residual: the standard deviation of Gaussian noise.
   const double limit = std::max(3.0 * 1.4826 * MiddleElement(s.residuals, s.bins), 3.0);
-  for (const RingPixel& p : ring_pixels)
-    if (residual(p) > limit) sums.Add(p, -1);
+  for (size_t k = 0; k < ring_pixels.size(); ++k)
+    if (s.ring_residuals[k] > limit) sums.Add(ring_pixels[k], -1);
   const Plane plane = sums.Solve();
   const double plane_a = plane.a, plane_b = plane.b, plane_c = plane.c;
 
