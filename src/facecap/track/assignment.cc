@@ -68,22 +68,53 @@ std::vector<int> SolveGatedAssignment(const Eigen::MatrixXd& cost,
                                       std::span<const double> gate_cost_of_row) {
   const int rows = static_cast<int>(cost.rows());
   const int columns = static_cast<int>(cost.cols());
-  if (rows == 0) return {};
-  // One private "unassigned" column per row at its gate cost; forbidden pairs cost more than
-  // leaving every row unassigned, so they are never chosen.
-  double forbidden = 1.0;
-  for (const double gate : gate_cost_of_row) forbidden += gate;
-  Eigen::MatrixXd extended = Eigen::MatrixXd::Constant(rows, columns + rows, forbidden);
+  std::vector<int> column_of_row(rows, -1);
+  if (rows == 0) return column_of_row;
+  // The allowed pairs split the problem: rows and columns that no chain of allowed pairs joins
+  // are independent, and each part is solved on its own (the tracker's markers are mostly one
+  // marker and its point; the whole problem in one took the Hungarian method O(rows^2 columns)).
+  // Nodes: row r is r, column c is rows + c.
+  std::vector<int> parent(rows + columns);
+  for (int i = 0; i < rows + columns; ++i) parent[i] = i;
+  const auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < columns; ++c) {
-      if (cost(r, c) <= gate_cost_of_row[r]) extended(r, c) = cost(r, c);
+      if (cost(r, c) <= gate_cost_of_row[r]) parent[find(rows + c)] = find(r);
     }
-    extended(r, columns + r) = gate_cost_of_row[r];
   }
-  std::vector<int> column_of_row = SolveMinCostAssignment(extended);
-  for (int r = 0; r < rows; ++r) {
-    if (column_of_row[r] >= columns || cost(r, column_of_row[r]) > gate_cost_of_row[r]) {
-      column_of_row[r] = -1;
+  std::vector<std::vector<int>> part_rows(rows + columns), part_columns(rows + columns);
+  for (int r = 0; r < rows; ++r) part_rows[find(r)].push_back(r);
+  for (int c = 0; c < columns; ++c) part_columns[find(rows + c)].push_back(c);
+  for (int part = 0; part < rows + columns; ++part) {
+    const std::vector<int>& in_rows = part_rows[part];
+    const std::vector<int>& in_columns = part_columns[part];
+    if (in_rows.empty() || in_columns.empty()) continue;  // Rows alone stay unassigned.
+    if (in_rows.size() == 1 && in_columns.size() == 1) {
+      column_of_row[in_rows[0]] = in_columns[0];  // Joined: the pair is allowed.
+      continue;
+    }
+    // One private "unassigned" column per row at its gate cost; forbidden pairs cost more than
+    // leaving every row unassigned, so they are never chosen.
+    const int n = static_cast<int>(in_rows.size()), m = static_cast<int>(in_columns.size());
+    double forbidden = 1.0;
+    for (const int r : in_rows) forbidden += gate_cost_of_row[r];
+    Eigen::MatrixXd extended = Eigen::MatrixXd::Constant(n, m + n, forbidden);
+    for (int i = 0; i < n; ++i) {
+      const int r = in_rows[i];
+      for (int k = 0; k < m; ++k) {
+        if (cost(r, in_columns[k]) <= gate_cost_of_row[r]) extended(i, k) = cost(r, in_columns[k]);
+      }
+      extended(i, m + i) = gate_cost_of_row[r];
+    }
+    const std::vector<int> column_of_part_row = SolveMinCostAssignment(extended);
+    for (int i = 0; i < n; ++i) {
+      const int k = column_of_part_row[i];
+      if (k < m && cost(in_rows[i], in_columns[k]) <= gate_cost_of_row[in_rows[i]]) {
+        column_of_row[in_rows[i]] = in_columns[k];
+      }
     }
   }
   return column_of_row;
