@@ -31,7 +31,11 @@ void RunPasses(benchmark::State& state, const PipelineOptions& options) {
   cv::setNumThreads(1);
   const Scene& scene = GetScene();
   for (auto _ : state) {
+    // The processor's set-up (the face model's bases) is done once for a take and
+    // not timed, as in `facecap bench` (pipeline/pipeline_speed.h).
+    state.PauseTiming();
     FrameSetProcessor processor(scene.take.rig, scene.model, options);
+    state.ResumeTiming();
     for (int f = 0; f < kFrames; ++f) {
       benchmark::DoNotOptimize(processor.Process(f, f / scene.take.fps, scene.take.frame_sets[f]));
     }

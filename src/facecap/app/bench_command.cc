@@ -4,6 +4,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
@@ -26,28 +27,27 @@ double ThreadCpuSeconds() {
   return now.tv_sec + 1e-9 * now.tv_nsec;
 }
 
-// Milliseconds of this thread's CPU time per image: the median of five batches of at least
-// `batch_s` each, cycling through the scene's images. CPU time rather than wall time because
-// the machine may be shared; everything runs on this one thread.
+// Milliseconds of this thread's CPU time per image over a batch of at least `batch_s`, cycling
+// through the scene's images from `*next`. CPU time rather than wall time because the machine
+// may be shared; everything runs on this one thread.
 template <typename Run>
-double MillisecondsPerImage(const DetectBenchScene& scene, double batch_s, Run run) {
-  for (size_t i = 0; i < scene.images.size(); ++i) run(i);  // Warm the buffers up.
-  std::vector<double> batches;
-  size_t i = 0;
-  for (int batch = 0; batch < 5; ++batch) {
-    const double start = ThreadCpuSeconds();
-    int calls = 0;
-    double elapsed = 0;
-    do {
-      run(i);
-      i = (i + 1) % scene.images.size();
-      ++calls;
-      elapsed = ThreadCpuSeconds() - start;
-    } while (elapsed < batch_s);
-    batches.push_back(1e3 * elapsed / calls);
-  }
-  std::sort(batches.begin(), batches.end());
-  return batches[2];
+double BatchMillisecondsPerImage(const DetectBenchScene& scene, double batch_s, size_t* next,
+                                 Run run) {
+  const double start = ThreadCpuSeconds();
+  int calls = 0;
+  double elapsed = 0;
+  do {
+    run(*next);
+    *next = (*next + 1) % scene.images.size();
+    ++calls;
+    elapsed = ThreadCpuSeconds() - start;
+  } while (elapsed < batch_s);
+  return 1e3 * elapsed / calls;
+}
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
 }
 
 void MeasureScene(const DetectBenchScene& scene, const std::string& suffix, double batch_s,
@@ -62,15 +62,28 @@ void MeasureScene(const DetectBenchScene& scene, const std::string& suffix, doub
     markers += detector.Detect(scene.images[i]).detections.size();
     windows += scene.windows[i].size();
   }
-  const double ours = MillisecondsPerImage(
-      scene, batch_s, [&](size_t i) { return detector.Detect(scene.images[i]).detections.size(); });
-  const double window = MillisecondsPerImage(scene, batch_s, [&](size_t i) {
-    return detector.DetectInWindows(scene.images[i], scene.windows[i]).detections.size();
-  });
-  const double base = MillisecondsPerImage(
-      scene, batch_s, [&](size_t i) { return baseline.Detect(scene.images[i]); });
-  const double blob = MillisecondsPerImage(
-      scene, batch_s, [&](size_t i) { return simple_blob.Detect(scene.images[i]); });
+  const std::vector<std::function<size_t(size_t)>> methods = {
+      [&](size_t i) { return detector.Detect(scene.images[i]).detections.size(); },
+      [&](size_t i) {
+        return detector.DetectInWindows(scene.images[i], scene.windows[i]).detections.size();
+      },
+      [&](size_t i) { return static_cast<size_t>(baseline.Detect(scene.images[i])); },
+      [&](size_t i) { return static_cast<size_t>(simple_blob.Detect(scene.images[i])); }};
+  // Five rounds of one batch of each method, and each method's median batch: the methods
+  // interleaved, so that a shared machine's changing speed weighs on all of them alike and
+  // the ratios hold.
+  std::vector<std::vector<double>> batches(methods.size());
+  std::vector<size_t> next(methods.size(), 0);
+  for (const auto& run : methods) {
+    for (size_t i = 0; i < scene.images.size(); ++i) run(i);  // Warm the buffers up.
+  }
+  for (int round = 0; round < 5; ++round) {
+    for (size_t m = 0; m < methods.size(); ++m) {
+      batches[m].push_back(BatchMillisecondsPerImage(scene, batch_s, &next[m], methods[m]));
+    }
+  }
+  const double ours = Median(batches[0]), window = Median(batches[1]), base = Median(batches[2]),
+               blob = Median(batches[3]);
   out["ours_ms" + suffix] = ours;
   out["window_ms" + suffix] = window;
   out["baseline_ms" + suffix] = base;
@@ -163,7 +176,9 @@ void AddBenchCommand(CLI::App& app) {
   auto batch_s = std::make_shared<double>(0.2);
   detect->add_option("--take", *take,
                      "a take folder: its camera 0 frames replace the synthetic 640x480 images");
-  detect->add_option("--batch-seconds", *batch_s, "CPU seconds per timing batch (5 batches)")
+  detect
+      ->add_option("--batch-seconds", *batch_s,
+                   "CPU seconds per timing batch (5 rounds of a batch of each method)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   detect->callback([take, batch_s] {
@@ -172,7 +187,7 @@ void AddBenchCommand(CLI::App& app) {
     constexpr double kWindowRadiusPx = 12;
     nlohmann::ordered_json out;
     out["threads"] = 1;
-    out["timing"] = "thread CPU time per image, median of 5 batches";
+    out["timing"] = "thread CPU time per image, median of 5 rounds of one batch of each method";
     DetectBenchScene vga;
     if (!take->empty()) {
       TakeReader reader(*take);
