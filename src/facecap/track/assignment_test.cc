@@ -77,11 +77,44 @@ TEST(AssignmentTest, GatedMatchesBruteForceAndRespectsTheGate) {
     const std::vector<int> column_of_row = SolveGatedAssignment(cost, gate);
     ExpectOneToOne(column_of_row);
     for (int r = 0; r < rows; ++r) {
-      if (column_of_row[r] >= 0) EXPECT_LE(cost(r, column_of_row[r]), gate);
+      if (column_of_row[r] >= 0) {
+        EXPECT_LE(cost(r, column_of_row[r]), gate);
+      }
     }
     std::vector<char> used(columns, 0);
     EXPECT_NEAR(TotalCost(cost, column_of_row, gate), BruteForce(cost, gate, true, 0, used), 1e-9);
   }
+}
+
+// As the tracker's problems are: few allowed pairs, so that the rows and columns fall apart into
+// parts (single pairs, small clusters, rows with no column) that are solved one by one.
+TEST(AssignmentTest, GatedMatchesBruteForceWhereFewPairsAreAllowed) {
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> value(0.0, 10.0);
+  const double gate = 1.5;
+  int mixed = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    const int rows = 2 + trial % 7;
+    const int columns = 2 + (trial / 7) % 7;
+    Eigen::MatrixXd cost(rows, columns);
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < columns; ++c) cost(r, c) = value(random);
+    }
+    // Trials where two or more rows have an allowed column and some row has none.
+    int allowed_rows = 0;
+    for (int r = 0; r < rows; ++r) allowed_rows += (cost.row(r).array() <= gate).any();
+    mixed += allowed_rows >= 2 && allowed_rows < rows;
+    const std::vector<int> column_of_row = SolveGatedAssignment(cost, gate);
+    ExpectOneToOne(column_of_row);
+    for (int r = 0; r < rows; ++r) {
+      if (column_of_row[r] >= 0) {
+        EXPECT_LE(cost(r, column_of_row[r]), gate);
+      }
+    }
+    std::vector<char> used(columns, 0);
+    EXPECT_NEAR(TotalCost(cost, column_of_row, gate), BruteForce(cost, gate, true, 0, used), 1e-9);
+  }
+  EXPECT_GT(mixed, 30);
 }
 
 TEST(AssignmentTest, TwoMarkersNeverShareTheirNearestPoint) {
