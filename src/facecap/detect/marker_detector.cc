@@ -121,18 +121,6 @@ void SetBits(uint64_t* row, int x0, int x1) {
   }
 }
 
-// The first pixel in [from, n) whose bit equals `value`, else n.
-int FindBit(const uint64_t* row, int n, int from, bool value) {
-  if (from >= n) return n;
-  int q = from >> 6;
-  uint64_t word = (value ? row[q] : ~row[q]) & (~uint64_t{0} << (from & 63));
-  while (word == 0) {
-    if (++q * 64 >= n) return n;
-    word = value ? row[q] : ~row[q];
-  }
-  return std::min(q * 64 + std::countr_zero(word), n);
-}
-
 // Appends the runs of set bits of a row of `n` pixels (bits past n zero) to `runs`. A run starts
 // or ends where a bit differs from the one before it: the set bits of row ^ (row << 1) mark the
 // transitions, a word at a time.
