@@ -30,9 +30,8 @@ double ThreadCpuSeconds() {
 // Milliseconds of this thread's CPU time per image over a batch of at least `batch_s`, cycling
 // through the scene's images from `*next`. CPU time rather than wall time because the machine
 // may be shared; everything runs on this one thread.
-template <typename Run>
 double BatchMillisecondsPerImage(const DetectBenchScene& scene, double batch_s, size_t* next,
-                                 Run run) {
+                                 const std::function<size_t(size_t)>& run) {
   const double start = ThreadCpuSeconds();
   int calls = 0;
   double elapsed = 0;
