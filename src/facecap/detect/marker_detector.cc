@@ -58,7 +58,8 @@ struct Component {
   int area = 0;
   PixelRect bbox;     // Image coordinates.
   int64_t key = 0;    // y * width + x of its first pixel in raster order: names it in any rect.
-  int first_run = 0;  // Index of its first filled run.
+  int first_run = 0;  // Index of its first filled run; Scratch::next_run links the rest.
+  int last_run = 0;
   bool cut_by_rect = false;  // Touches a side of the examined rect that lies inside the image.
   // Rings around a background region larger than max_area_px: whole, the region is too large.
   bool encloses_large_hole = false;
@@ -217,6 +218,8 @@ struct MarkerDetector::Scratch {
   std::vector<Run> fg_runs, bg_runs, filled_runs;
   std::vector<int> fg_row_begin, bg_row_begin, filled_row_begin;
   std::vector<int> bg_parent, bg_area, fg_parent, run_component;
+  // Per filled run: its row in the rect, and the next run of its component (-1: the last).
+  std::vector<int> run_row, next_run;
   std::vector<uint8_t> bg_touches, bg_touches_any, bg_hole;
   std::vector<int> fg_to_filled, bg_sole_component;
   std::vector<int64_t> hole_inside, hole_beside;
@@ -638,6 +641,8 @@ void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, i
   s.components.clear();
   s.root_component.assign(run_count, -1);
   s.run_component.resize(run_count);
+  s.run_row.resize(run_count);
+  s.next_run.resize(run_count);
   for (int j = 0; j < h; ++j) {
     const int y = rect.y0 + j;
     for (int k = s.filled_row_begin[j]; k < s.filled_row_begin[j + 1]; ++k) {
@@ -651,9 +656,15 @@ void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, i
         component.bbox = {rect.x0 + run.x0, y, rect.x0 + run.x1, y + 1};
         component.key = static_cast<int64_t>(y) * image_width + rect.x0 + run.x0;
         component.first_run = k;
+        component.last_run = k;
         s.components.push_back(component);
+      } else {
+        s.next_run[s.components[c].last_run] = k;
+        s.components[c].last_run = k;
       }
       s.run_component[k] = c;
+      s.run_row[k] = j;
+      s.next_run[k] = -1;
       Component& component = s.components[c];
       component.area += run.x1 - run.x0;
       component.bbox.x0 = std::min(component.bbox.x0, rect.x0 + run.x0);
@@ -777,10 +788,11 @@ double MiddleElement(std::vector<double>& values, std::vector<int>& bins) {
 }
 
 // Sub-pixel measurement of one candidate region (see MarkerDetectorOptions); false when it fails
-// a check. Reads s.closed over `rect` (which holds the region and its margin) and the filled runs.
+// a check. Reads s.closed over `rect` (which holds the region and its margin) and the region's
+// filled runs.
 bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Component& component,
-                      int component_index, const MarkerDetectorOptions& options,
-                      MarkerDetector::Scratch& s, MarkerDetection& detection) {
+                      const MarkerDetectorOptions& options, MarkerDetector::Scratch& s,
+                      MarkerDetection& detection) {
   const int grow = options.centroid_grow_px, ring = options.background_ring_px;
   const int margin = MeasureMargin(options);
   const PixelRect patch = {
@@ -807,14 +819,13 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
     row[ms - 1] = 0;
     ClearTail(row, ms, pw);
   }
+  for (int k = component.first_run; k >= 0; k = s.next_run[k]) {
+    const Run& run = s.filled_runs[k];
+    uint64_t* self_row = self + static_cast<size_t>(rect.y0 + s.run_row[k] - patch.y0) * ms;
+    SetBits(self_row, rect.x0 + run.x0 - patch.x0, rect.x0 + run.x1 - patch.x0);
+  }
   for (int y = component.bbox.y0; y < component.bbox.y1; ++y) {
-    const int row = y - rect.y0;
-    uint64_t* self_row = self + static_cast<size_t>(y - patch.y0) * ms;
-    for (int k = s.filled_row_begin[row]; k < s.filled_row_begin[row + 1]; ++k) {
-      if (s.run_component[k] != component_index) continue;
-      const Run& run = s.filled_runs[k];
-      SetBits(self_row, rect.x0 + run.x0 - patch.x0, rect.x0 + run.x1 - patch.x0);
-    }
+    const uint64_t* self_row = self + static_cast<size_t>(y - patch.y0) * ms;
     uint64_t* other_row = other + static_cast<size_t>(y - patch.y0) * ms;
     for (int q = 0; q < ms; ++q) other_row[q] &= ~self_row[q];
   }
@@ -1098,7 +1109,7 @@ MarkerDetectionResult MarkerDetector::Detect(const cv::Mat& image) {
     }
     ++result.candidates;
     MarkerDetection detection;
-    if (MeasureComponent(grey, whole, component, c, options_, s, detection))
+    if (MeasureComponent(grey, whole, component, options_, s, detection))
       result.detections.push_back(detection);
   }
   std::sort(result.detections.begin(), result.detections.end(), SortedByRows);
@@ -1264,7 +1275,7 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
         }
         ++result.candidates;
         MarkerDetection detection;
-        if (MeasureComponent(grey, rect, component, k, options_, s, detection)) {
+        if (MeasureComponent(grey, rect, component, options_, s, detection)) {
           measured->second = detection;
         }
       }
