@@ -63,6 +63,19 @@ TEST(AssignmentTest, MinCostMatchesBruteForceOnRandomRectangularMatrices) {
   }
 }
 
+// The gated assignment of `cost` is one to one, within the gate, and as cheap as brute force's.
+void ExpectGatedOptimum(const Eigen::MatrixXd& cost, double gate) {
+  const std::vector<int> column_of_row = SolveGatedAssignment(cost, gate);
+  ExpectOneToOne(column_of_row);
+  for (int r = 0; r < cost.rows(); ++r) {
+    if (column_of_row[r] >= 0) {
+      EXPECT_LE(cost(r, column_of_row[r]), gate);
+    }
+  }
+  std::vector<char> used(cost.cols(), 0);
+  EXPECT_NEAR(TotalCost(cost, column_of_row, gate), BruteForce(cost, gate, true, 0, used), 1e-9);
+}
+
 TEST(AssignmentTest, GatedMatchesBruteForceAndRespectsTheGate) {
   std::mt19937 random(5);
   std::uniform_real_distribution<double> value(0.0, 10.0);
@@ -74,15 +87,7 @@ TEST(AssignmentTest, GatedMatchesBruteForceAndRespectsTheGate) {
     for (int r = 0; r < rows; ++r) {
       for (int c = 0; c < columns; ++c) cost(r, c) = value(random);
     }
-    const std::vector<int> column_of_row = SolveGatedAssignment(cost, gate);
-    ExpectOneToOne(column_of_row);
-    for (int r = 0; r < rows; ++r) {
-      if (column_of_row[r] >= 0) {
-        EXPECT_LE(cost(r, column_of_row[r]), gate);
-      }
-    }
-    std::vector<char> used(columns, 0);
-    EXPECT_NEAR(TotalCost(cost, column_of_row, gate), BruteForce(cost, gate, true, 0, used), 1e-9);
+    ExpectGatedOptimum(cost, gate);
   }
 }
 
@@ -104,15 +109,7 @@ TEST(AssignmentTest, GatedMatchesBruteForceWhereFewPairsAreAllowed) {
     int allowed_rows = 0;
     for (int r = 0; r < rows; ++r) allowed_rows += (cost.row(r).array() <= gate).any();
     mixed += allowed_rows >= 2 && allowed_rows < rows;
-    const std::vector<int> column_of_row = SolveGatedAssignment(cost, gate);
-    ExpectOneToOne(column_of_row);
-    for (int r = 0; r < rows; ++r) {
-      if (column_of_row[r] >= 0) {
-        EXPECT_LE(cost(r, column_of_row[r]), gate);
-      }
-    }
-    std::vector<char> used(columns, 0);
-    EXPECT_NEAR(TotalCost(cost, column_of_row, gate), BruteForce(cost, gate, true, 0, used), 1e-9);
+    ExpectGatedOptimum(cost, gate);
   }
   EXPECT_GT(mixed, 30);
 }
