@@ -81,20 +81,26 @@ TEST_F(StandardTake, ReconstructionIsEvaluatedOnTheSameDetections) {
   EXPECT_LT(r["rms_mm"].get<double>(), 0.5) << r.dump();
 }
 
-// What the detector reaches on the standard take (the whole take: recall 0.983, centroid RMS
-// 0.20 px), held so that it cannot slip back.
-TEST_F(StandardTake, RecallAndCentroidErrorHoldWhatTheDetectorReaches) {
+// What the detector reaches on the standard take (these 8 frames: recall 0.9925; the whole
+// take: 0.9816), held so that it cannot slip back.
+TEST_F(StandardTake, RecallHoldsWhatTheDetectorReaches) {
   const nlohmann::json& a = *accuracy_;
   EXPECT_GE(a["recall"].get<double>(), 0.985) << a.dump();
-  EXPECT_LE(a["full_rms_px"].get<double>(), 0.25) << a.dump();
 }
 
-// The targets. Not met yet: markers beside a lit eyelid or lip (a bright band next to
-// the marker) keep 0.3-0.4 px of centroid error, and a few near 70 deg from face on are missed.
-TEST_F(StandardTake, DISABLED_RecallAndCentroidErrorMeetTheTargets) {
+// The centroid target, met (these 8 frames: 0.065 px; the whole take: 0.075 px).
+TEST_F(StandardTake, CentroidErrorMeetsTheTarget) {
+  const nlohmann::json& a = *accuracy_;
+  EXPECT_LE(a["full_rms_px"].get<double>(), 0.08) << a.dump();
+}
+
+// The recall target. Not met yet. Of the whole take's 582 missed markers, 484 are seen
+// 60-70 deg from face on: 233 of these stand no more above the skin than lit skin does (contrast
+// under 35, or faint and weak) and 100 leave no edge region at all. 113 of the 582 merge with a
+// lit lip or lid beside them into one region too long to be a disc (48 seen under 60 deg).
+TEST_F(StandardTake, DISABLED_RecallMeetsTheTarget) {
   const nlohmann::json& a = *accuracy_;
   EXPECT_GE(a["recall"].get<double>(), 0.995) << a.dump();
-  EXPECT_LE(a["full_rms_px"].get<double>(), 0.08) << a.dump();
 }
 
 }  // namespace
