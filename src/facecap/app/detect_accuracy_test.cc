@@ -31,6 +31,15 @@ std::string RunFacecap(const std::string& arguments) {
   return output;
 }
 
+// The last line of a command's output: its JSON object.
+std::string LastLine(const std::string& output) {
+  const size_t end = output.find_last_not_of('\n');
+  if (end == std::string::npos) return "";
+  const size_t newline = output.rfind('\n', end);
+  const size_t begin = newline == std::string::npos ? 0 : newline + 1;
+  return output.substr(begin, end + 1 - begin);
+}
+
 class StandardTake : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -39,9 +48,7 @@ class StandardTake : public ::testing::Test {
     RunFacecap("simulate --preset standard --frames 8 --out " + take_->string());
     const std::string output = RunFacecap("detect " + take_->string() + " --out " +
                                           (*take_ / "detections.csv").string() + " --evaluate");
-    const size_t last_line = output.rfind('{');
-    ASSERT_NE(last_line, std::string::npos) << output;
-    accuracy_ = new nlohmann::json(nlohmann::json::parse(output.substr(last_line)));
+    accuracy_ = new nlohmann::json(nlohmann::json::parse(LastLine(output)));
   }
   static void TearDownTestSuite() {
     fs::remove_all(*take_);
@@ -70,15 +77,26 @@ TEST_F(StandardTake, FalseDetectionsAreAtMostAFewPerImage) {
 // per camera) and holds the points against the truth (issue 7 item 5).
 TEST_F(StandardTake, ReconstructionIsEvaluatedOnTheSameDetections) {
   const std::string output = RunFacecap("evaluate-reconstruction " + take_->string());
-  const size_t last_line = output.rfind('{');
-  ASSERT_NE(last_line, std::string::npos) << output;
-  const nlohmann::json r = nlohmann::json::parse(output.substr(last_line));
+  const nlohmann::json r = nlohmann::json::parse(LastLine(output));
   EXPECT_EQ(r["frames"].get<int>(), 8);
   EXPECT_EQ(r["detections"].get<int>(), accuracy_->at("detections").get<int>()) << r.dump();
   EXPECT_GE(r["reconstructed_fraction"].get<double>(), 0.97) << r.dump();
   EXPECT_LE(r["wrong_correspondence_fraction"].get<double>(), 0.03) << r.dump();
   EXPECT_LE(r["rms_ratio"].get<double>(), 1.05) << r.dump();
   EXPECT_LT(r["rms_mm"].get<double>(), 0.5) << r.dump();
+}
+
+// The recall per band of view angle covers every visible marker once.
+TEST_F(StandardTake, RecallByViewAngleCoversEveryVisibleMarker) {
+  const nlohmann::json& a = *accuracy_;
+  int visible = 0, found = 0;
+  for (const nlohmann::json& band : a["recall_by_view_angle"]) {
+    visible += band["visible"].get<int>();
+    found += band["found"].get<int>();
+  }
+  EXPECT_EQ(a["recall_by_view_angle"].size(), 4u) << a.dump();
+  EXPECT_EQ(visible, a["visible"].get<int>()) << a.dump();
+  EXPECT_EQ(found, a["visible_found"].get<int>()) << a.dump();
 }
 
 // What the detector reaches on the standard take (these 8 frames: recall 0.9925; the whole

@@ -94,12 +94,13 @@ std::map<std::pair<int, int>, std::vector<TruthProjection>> ReadVisibilityTruth(
   const int frame = table.Column("frame"), camera = table.Column("camera");
   const int visible = table.Column("visible"), fraction = table.Column("visible_fraction");
   const int u = table.Column("u_px"), v = table.Column("v_px");
+  const int angle = table.Column("view_angle_deg");
   std::map<std::pair<int, int>, std::vector<TruthProjection>> truth;
   for (size_t row = 0; row < table.rows.size(); ++row)
     truth[{static_cast<int>(table.Integer(row, frame)),
            static_cast<int>(table.Integer(row, camera))}]
         .push_back({table.Number(row, u), table.Number(row, v), table.Number(row, fraction),
-                    table.Integer(row, visible) != 0});
+                    table.Integer(row, visible) != 0, table.Number(row, angle)});
   return truth;
 }
 

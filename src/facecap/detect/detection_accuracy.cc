@@ -14,6 +14,11 @@ void DetectionAccuracyOptions::Check() const {
   if (!(full_visible_fraction > 0 && full_visible_fraction <= 1))
     throw BadInput("detection accuracy options: field 'full_visible_fraction'",
                    "must be in (0, 1]");
+  const std::vector<double>& edges = view_angle_edges_deg;
+  if (edges.size() < 2 || edges.front() != 0 || !std::is_sorted(edges.begin(), edges.end()) ||
+      std::adjacent_find(edges.begin(), edges.end()) != edges.end())
+    throw BadInput("detection accuracy options: field 'view_angle_edges_deg'",
+                   "must be at least two increasing angles, the first 0");
 }
 
 std::string DetectionAccuracy::ToJson() const {
@@ -21,7 +26,14 @@ std::string DetectionAccuracy::ToJson() const {
   out.precision(6);
   out << "{\"images\": " << images << ", \"visible\": " << visible
       << ", \"visible_found\": " << visible_found << ", \"recall\": " << recall
-      << ", \"full_matched\": " << full_matched << ", \"full_rms_px\": " << full_rms_px
+      << ", \"recall_by_view_angle\": [";
+  for (size_t b = 0; b < recall_by_view_angle.size(); ++b) {
+    const ViewAngleRecall& band = recall_by_view_angle[b];
+    out << (b > 0 ? ", " : "") << "{\"from_deg\": " << band.from_deg
+        << ", \"to_deg\": " << band.to_deg << ", \"visible\": " << band.visible
+        << ", \"found\": " << band.found << ", \"recall\": " << band.recall << "}";
+  }
+  out << "], \"full_matched\": " << full_matched << ", \"full_rms_px\": " << full_rms_px
       << ", \"full_max_px\": " << full_max_px << ", \"partial_matched\": " << partial_matched
       << ", \"partial_rms_px\": " << partial_rms_px << ", \"partial_max_px\": " << partial_max_px
       << ", \"detections\": " << detections << ", \"false_detections\": " << false_detections
@@ -32,6 +44,10 @@ std::string DetectionAccuracy::ToJson() const {
 DetectionAccuracyEvaluator::DetectionAccuracyEvaluator(DetectionAccuracyOptions options)
     : options_(options) {
   options_.Check();
+  const std::vector<double>& edges = options_.view_angle_edges_deg;
+  for (size_t b = 0; b + 1 < edges.size(); ++b) {
+    sums_.recall_by_view_angle.push_back({edges[b], edges[b + 1], 0, 0, 0});
+  }
 }
 
 void DetectionAccuracyEvaluator::AddImage(const std::vector<TruthProjection>& truth,
@@ -76,10 +92,17 @@ void DetectionAccuracyEvaluator::AddImage(const std::vector<TruthProjection>& tr
       sums_.partial_max_px = std::max(sums_.partial_max_px, error);
     }
   }
+  const std::vector<double>& edges = options_.view_angle_edges_deg;
   for (size_t t = 0; t < truth.size(); ++t) {
     if (!truth[t].visible) continue;
     ++sums_.visible;
     if (truth_taken[t]) ++sums_.visible_found;
+    // The band whose upper edge is the first above the angle; the last band takes the rest.
+    const auto above = std::upper_bound(edges.begin(), edges.end(), truth[t].view_angle_deg);
+    const size_t band = std::clamp<std::ptrdiff_t>(above - edges.begin() - 1, 0,
+                                                   static_cast<std::ptrdiff_t>(edges.size()) - 2);
+    ++sums_.recall_by_view_angle[band].visible;
+    if (truth_taken[t]) ++sums_.recall_by_view_angle[band].found;
   }
   ++sums_.images;
   sums_.detections += static_cast<int>(detections.size());
@@ -90,6 +113,9 @@ DetectionAccuracy DetectionAccuracyEvaluator::Result() const {
   DetectionAccuracy result = sums_;
   result.recall =
       result.visible > 0 ? static_cast<double>(result.visible_found) / result.visible : 1;
+  for (ViewAngleRecall& band : result.recall_by_view_angle) {
+    band.recall = band.visible > 0 ? static_cast<double>(band.found) / band.visible : 1;
+  }
   if (result.full_matched > 0) result.full_rms_px = std::sqrt(full_squared_ / result.full_matched);
   if (result.partial_matched > 0)
     result.partial_rms_px = std::sqrt(partial_squared_ / result.partial_matched);

@@ -1,9 +1,10 @@
 #pragma once
 
 // Detections held against the truth of a simulated take (issue 5, item 4): recall of the markers
-// the truth marks visible, centroid error of the fully and of the partly visible ones apart, and
-// false detections per image. Per image, each detection is matched to the nearest truth
-// projection within match_radius_px, one to one (pairs taken nearest first).
+// the truth marks visible, overall and by how far from face on each is seen, centroid error of
+// the fully and of the partly visible ones apart, and false detections per image. Per image, each
+// detection is matched to the nearest truth projection within match_radius_px, one to one (pairs
+// taken nearest first).
 
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@ struct TruthProjection {
   double v_px = 0;
   double visible_fraction = 0;  // Share of the disc's area seen, in [0, 1].
   bool visible = false;         // The truth's own flag (at least half seen).
+  double view_angle_deg = 0;    // Between the disc's normal and the line of sight: 0 face on.
 };
 
 struct DetectedPoint {
@@ -29,9 +31,22 @@ struct DetectionAccuracyOptions {
   // Markers seen at least this much count as fully visible for the centroid error; the others
   // (their centroid is of the part seen, not of the disc) are reported apart.
   double full_visible_fraction = 0.95;
+  // The recall is also given per band of view angle between these edges (increasing, from 0):
+  // a disc seen slanted by the angle is cos(angle) as wide as it is long, and the truth calls
+  // markers visible up to 70 deg.
+  std::vector<double> view_angle_edges_deg = {0, 30, 45, 60, 90};
 
   // Throws facecap::Error (kBadInput) naming the field when a value is out of range.
   void Check() const;
+};
+
+// The recall over the visible markers seen between two view angles, [from_deg, to_deg).
+struct ViewAngleRecall {
+  double from_deg = 0;
+  double to_deg = 0;
+  int visible = 0;
+  int found = 0;
+  double recall = 0;  // found / visible (1 when there are none).
 };
 
 struct DetectionAccuracy {
@@ -39,7 +54,9 @@ struct DetectionAccuracy {
   int visible = 0;        // Truth projections flagged visible.
   int visible_found = 0;  // ... of them matched by a detection.
   double recall = 0;      // visible_found / visible (1 when there are none).
-  int full_matched = 0;   // Matched visible markers with visible_fraction >= full_visible_fraction.
+  // One per band of DetectionAccuracyOptions::view_angle_edges_deg.
+  std::vector<ViewAngleRecall> recall_by_view_angle;
+  int full_matched = 0;  // Matched visible markers with visible_fraction >= full_visible_fraction.
   double full_rms_px = 0;  // RMS of |detection - truth| over them.
   double full_max_px = 0;
   int partial_matched = 0;  // Matched visible markers seen less than that.

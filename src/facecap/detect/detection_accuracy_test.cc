@@ -62,6 +62,39 @@ TEST(DetectionAccuracy, DetectionsBeyondTheRadiusAreFalse) {
   EXPECT_DOUBLE_EQ(result.recall, 0);
 }
 
+TEST(DetectionAccuracy, RecallIsGivenPerBandOfViewAngle) {
+  // Bands [0, 30), [30, 60), [60, 90]: two markers face on, one found; one at 45 deg, found; two
+  // at 60 and 75 deg (the first on the edge, in the upper band), the second missed; one hidden.
+  DetectionAccuracyOptions options;
+  options.view_angle_edges_deg = {0, 30, 60, 90};
+  DetectionAccuracyEvaluator evaluator(options);
+  evaluator.AddImage({{10, 10, 1, true, 5},
+                      {50, 10, 1, true, 20},
+                      {90, 10, 1, true, 45},
+                      {130, 10, 1, true, 60},
+                      {170, 10, 1, true, 75},
+                      {210, 10, 0, false, 80}},
+                     {{10.1, 10}, {90, 10.2}, {130.3, 10}});
+  const DetectionAccuracy result = evaluator.Result();
+  ASSERT_EQ(result.recall_by_view_angle.size(), 3u);
+  const int visible[] = {2, 1, 2}, found[] = {1, 1, 1};
+  const double from[] = {0, 30, 60}, to[] = {30, 60, 90};
+  for (int b = 0; b < 3; ++b) {
+    const ViewAngleRecall& band = result.recall_by_view_angle[b];
+    EXPECT_EQ(band.from_deg, from[b]);
+    EXPECT_EQ(band.to_deg, to[b]);
+    EXPECT_EQ(band.visible, visible[b]) << "band " << b;
+    EXPECT_EQ(band.found, found[b]) << "band " << b;
+    EXPECT_DOUBLE_EQ(band.recall, static_cast<double>(found[b]) / visible[b]);
+  }
+  EXPECT_EQ(result.visible, 5);
+  EXPECT_EQ(result.visible_found, 3);
+  EXPECT_NE(result.ToJson().find("\"recall_by_view_angle\": [{\"from_deg\": 0, \"to_deg\": 30, "
+                                 "\"visible\": 2, \"found\": 1, \"recall\": 0.5}"),
+            std::string::npos)
+      << result.ToJson();
+}
+
 TEST(DetectionAccuracy, OptionsCheckNamesTheField) {
   DetectionAccuracyOptions options;
   options.match_radius_px = 0;
@@ -70,6 +103,14 @@ TEST(DetectionAccuracy, OptionsCheckNamesTheField) {
     FAIL() << "no error";
   } catch (const Error& error) {
     EXPECT_NE(std::string(error.what()).find("match_radius_px"), std::string::npos);
+  }
+  options = {};
+  options.view_angle_edges_deg = {10, 60};
+  try {
+    options.Check();
+    FAIL() << "no error";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("view_angle_edges_deg"), std::string::npos);
   }
 }
 
