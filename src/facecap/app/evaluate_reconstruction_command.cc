@@ -57,6 +57,15 @@ void AddEvaluateReconstructionCommand(CLI::App& app) {
     line["spurious_detections"] = result.spurious_detections;
     line["markers_in_two_views"] = result.markers_in_two_views;
     line["reconstructed_fraction"] = result.ReconstructedFraction();
+    nlohmann::ordered_json bands = nlohmann::ordered_json::array();
+    for (int band = 0; band < kViewAngleBands; ++band) {
+      bands.push_back({{"from_deg", kViewAngleBandEdgesDeg[band]},
+                       {"to_deg", kViewAngleBandEdgesDeg[band + 1]},
+                       {"markers", result.markers_in_two_views_by_angle[band]},
+                       {"reconstructed", result.markers_reconstructed_by_angle[band]},
+                       {"fraction", result.ReconstructedFractionInBand(band)}});
+    }
+    line["reconstructed_by_second_view_angle"] = bands;
     line["points"] = result.points;
     line["wrong_correspondence_fraction"] = result.WrongCorrespondenceFraction();
     line["false_points_per_frame"] = result.FalsePointsPerFrame();

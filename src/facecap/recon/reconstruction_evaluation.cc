@@ -66,6 +66,7 @@ TakeMarkerTruth ReadTakeMarkerTruth(const fs::path& take, int camera_count) {
       empty.markers_in_rig.assign(marker_count, Eigen::Vector3d::Constant(std::nan("")));
       empty.visible.assign(camera_count, std::vector<char>(marker_count, 0));
       empty.visible_fraction.assign(camera_count, std::vector<double>(marker_count, 0.0));
+      empty.view_angle_deg.assign(camera_count, std::vector<double>(marker_count, 90.0));
       empty.centre_px.assign(
           camera_count,
           std::vector<Eigen::Vector2d>(marker_count, Eigen::Vector2d::Constant(std::nan(""))));
@@ -95,6 +96,7 @@ TakeMarkerTruth ReadTakeMarkerTruth(const fs::path& take, int camera_count) {
   const int v_marker = visibility.Column("marker");
   const int v_visible = visibility.Column("visible");
   const int v_fraction = visibility.Column("visible_fraction");
+  const int v_angle = visibility.Column("view_angle_deg");
   const int v_u = visibility.Column("u_px");
   const int v_v = visibility.Column("v_px");
   for (size_t row = 0; row < visibility.rows.size(); ++row) {
@@ -112,6 +114,7 @@ TakeMarkerTruth ReadTakeMarkerTruth(const fs::path& take, int camera_count) {
     FrameMarkerTruth& frame = frame_of(visibility, row, v_frame);
     frame.visible[camera][marker->second] = visibility.Integer(row, v_visible) != 0;
     frame.visible_fraction[camera][marker->second] = visibility.Number(row, v_fraction);
+    frame.view_angle_deg[camera][marker->second] = visibility.Number(row, v_angle);
     frame.centre_px[camera][marker->second] =
         Eigen::Vector2d(visibility.Number(row, v_u), visibility.Number(row, v_v));
   }
@@ -141,6 +144,10 @@ void ReconstructionEvaluation::Add(const ReconstructionEvaluation& other) {
   spurious_detections += other.spurious_detections;
   markers_in_two_views += other.markers_in_two_views;
   markers_reconstructed += other.markers_reconstructed;
+  for (int band = 0; band < kViewAngleBands; ++band) {
+    markers_in_two_views_by_angle[band] += other.markers_in_two_views_by_angle[band];
+    markers_reconstructed_by_angle[band] += other.markers_reconstructed_by_angle[band];
+  }
   points += other.points;
   matched_points += other.matched_points;
   false_points += other.false_points;
@@ -153,6 +160,12 @@ void ReconstructionEvaluation::Add(const ReconstructionEvaluation& other) {
 double ReconstructionEvaluation::ReconstructedFraction() const {
   return markers_in_two_views > 0
              ? static_cast<double>(markers_reconstructed) / markers_in_two_views
+             : 1.0;
+}
+double ReconstructionEvaluation::ReconstructedFractionInBand(int band) const {
+  return markers_in_two_views_by_angle[band] > 0
+             ? static_cast<double>(markers_reconstructed_by_angle[band]) /
+                   markers_in_two_views_by_angle[band]
              : 1.0;
 }
 double ReconstructionEvaluation::WrongCorrespondenceFraction() const {
@@ -236,10 +249,22 @@ ReconstructionEvaluation EvaluateFrameReconstruction(
   std::vector<TriangulationView> views;
   for (int m = 0; m < marker_count; ++m) {
     int visible_in = 0;
-    for (int camera = 0; camera < camera_count; ++camera) visible_in += truth.visible[camera][m];
+    // The two smallest view angles of the cameras that see it.
+    double best_deg = 90, second_deg = 90;
+    for (int camera = 0; camera < camera_count; ++camera) {
+      if (!truth.visible[camera][m]) continue;
+      ++visible_in;
+      const double angle_deg = truth.view_angle_deg[camera][m];
+      second_deg = std::min(second_deg, std::max(best_deg, angle_deg));
+      best_deg = std::min(best_deg, angle_deg);
+    }
     if (visible_in >= 2) {
       ++result.markers_in_two_views;
       result.markers_reconstructed += marker_matched[m];
+      int band = 0;
+      while (band + 1 < kViewAngleBands && second_deg >= kViewAngleBandEdgesDeg[band + 1]) ++band;
+      ++result.markers_in_two_views_by_angle[band];
+      result.markers_reconstructed_by_angle[band] += marker_matched[m];
     }
     views.clear();
     for (int camera = 0; camera < camera_count; ++camera) {

@@ -13,11 +13,14 @@
 //  - a point is a wrong correspondence when its views do not all image the same truth marker
 //    (two markers, or a marker and a spurious blob);
 //  - a marker counts as visible in two or more views when `visible` is 1 for two or more
-//    cameras; it is reconstructed when a point is matched to it;
+//    cameras; it is reconstructed when a point is matched to it; these counts are also kept per
+//    band of its second view angle, the angle from face on at which the second best of the
+//    cameras that see it sees it (kViewAngleBandEdgesDeg): two views are what a point needs;
 //  - the reference triangulates, for every marker, the detections that image it (the one
 //    nearest the projection per camera) with the same TriangulationOptions.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -38,6 +41,8 @@ struct FrameMarkerTruth {
   // (distorted pixels; NaN when it does not project).
   std::vector<std::vector<char>> visible;
   std::vector<std::vector<double>> visible_fraction;
+  // [camera][marker]: between the disc's normal and the line of sight, deg (0 face on).
+  std::vector<std::vector<double>> view_angle_deg;
   std::vector<std::vector<Eigen::Vector2d>> centre_px;
 };
 
@@ -58,6 +63,10 @@ struct ReconstructionEvaluationOptions {
   void Check() const;  // Throws facecap::Error (kBadInput) naming the bad field.
 };
 
+// The bands of second view angle: [0, 45), [45, 60), [60, 90] deg.
+inline constexpr std::array<double, 4> kViewAngleBandEdgesDeg = {0, 45, 60, 90};
+inline constexpr int kViewAngleBands = static_cast<int>(kViewAngleBandEdgesDeg.size()) - 1;
+
 // Counts and error sums; Add() accumulates frames, the accessors give the figures.
 struct ReconstructionEvaluation {
   int64_t frames = 0;
@@ -65,6 +74,9 @@ struct ReconstructionEvaluation {
   int64_t spurious_detections = 0;
   int64_t markers_in_two_views = 0;
   int64_t markers_reconstructed = 0;  // Of markers_in_two_views.
+  // The two above per band of second view angle.
+  std::array<int64_t, kViewAngleBands> markers_in_two_views_by_angle{};
+  std::array<int64_t, kViewAngleBands> markers_reconstructed_by_angle{};
   int64_t points = 0;
   int64_t matched_points = 0;
   int64_t false_points = 0;
@@ -74,7 +86,8 @@ struct ReconstructionEvaluation {
   double reference_squared_error_sum_mm2 = 0;
 
   void Add(const ReconstructionEvaluation& other);
-  double ReconstructedFraction() const;        // markers_reconstructed / markers_in_two_views.
+  double ReconstructedFraction() const;  // markers_reconstructed / markers_in_two_views.
+  double ReconstructedFractionInBand(int band) const;
   double WrongCorrespondenceFraction() const;  // wrong_correspondences / points.
   double FalsePointsPerFrame() const;
   double RmsErrorMm() const;           // Matched points against their truth marker.

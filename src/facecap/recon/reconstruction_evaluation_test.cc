@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
 #include <random>
 
@@ -35,6 +37,8 @@ FrameMarkerTruth TruthOf(const Rig& rig, const FacePointsScene& scene) {
   truth.markers_in_rig = scene.markers_in_rig;
   truth.visible.assign(rig.size(), std::vector<char>(markers, 0));
   truth.visible_fraction.assign(rig.size(), std::vector<double>(markers, 0.0));
+  // The scenes' discs are drawn round in every view: face on.
+  truth.view_angle_deg.assign(rig.size(), std::vector<double>(markers, 0.0));
   truth.centre_px.assign(rig.size(), std::vector<Eigen::Vector2d>(markers));
   for (int camera = 0; camera < rig.size(); ++camera) {
     for (int m = 0; m < markers; ++m) {
@@ -89,6 +93,48 @@ TEST(ReconstructionEvaluationTest, CountsWrongCorrespondencesFalsePointsAndMissi
   EXPECT_NEAR(corrupted.ReconstructedFraction(), (markers - 1.0) / markers, 1e-12);
 }
 
+TEST(ReconstructionEvaluationTest, CountsMarkersPerBandOfSecondViewAngle) {
+  const Rig rig = MakePaperRig();
+  const FacePointsScene scene = MakeFacePointsScene(rig, SceneOptions(5));
+  FrameMarkerTruth truth = TruthOf(rig, scene);
+  const int markers = static_cast<int>(scene.markers_in_rig.size());
+  // Angles spread over 0-80 deg, a different order per camera.
+  truth.view_angle_deg.assign(rig.size(), std::vector<double>(markers));
+  for (int camera = 0; camera < rig.size(); ++camera) {
+    for (int m = 0; m < markers; ++m) truth.view_angle_deg[camera][m] = (m * 7 + camera * 29) % 81;
+  }
+  Reconstructor reconstructor(rig);
+  FrameReconstruction frame = reconstructor.Reconstruct(scene.pixels);
+  // One marker's point removed: that marker's band loses one reconstructed.
+  const std::span<const ViewRef> removed_views = frame.ViewsOf(frame.points.front());
+  const int removed_marker =
+      scene.marker_of_detection[removed_views[0].camera][removed_views[0].detection];
+  frame.points.erase(frame.points.begin());
+  const ReconstructionEvaluation result =
+      EvaluateFrameReconstruction(rig, scene.pixels, frame, truth, {}, {});
+
+  // The bands by sorting each marker's angles over the cameras that see it.
+  std::array<int64_t, kViewAngleBands> in_two{}, reconstructed{};
+  for (int m = 0; m < markers; ++m) {
+    std::vector<double> angles;
+    for (int camera = 0; camera < rig.size(); ++camera) {
+      if (truth.visible[camera][m]) angles.push_back(truth.view_angle_deg[camera][m]);
+    }
+    if (angles.size() < 2) continue;
+    std::sort(angles.begin(), angles.end());
+    const int band = angles[1] < 45 ? 0 : angles[1] < 60 ? 1 : 2;
+    ++in_two[band];
+    reconstructed[band] += m == removed_marker ? 0 : 1;
+  }
+  EXPECT_EQ(result.markers_in_two_views_by_angle, in_two);
+  EXPECT_EQ(result.markers_reconstructed_by_angle, reconstructed);
+  for (int band = 0; band < kViewAngleBands; ++band) {
+    EXPECT_GT(in_two[band], 0) << "band " << band << " holds no marker: the test shows nothing";
+    EXPECT_DOUBLE_EQ(result.ReconstructedFractionInBand(band),
+                     static_cast<double>(reconstructed[band]) / in_two[band]);
+  }
+}
+
 struct WrittenTake {
   fs::path folder;
   int markers_in_two_views = 0;
@@ -109,9 +155,9 @@ WrittenTake WriteTake(const Rig& rig, const std::string& name, int frames, int s
   WriteRig(rig, take / "rig.yaml");
   CsvWriter markers_csv(take / "truth" / "markers.csv",
                         {"frame", "time_s", "marker", "x_mm", "y_mm", "z_mm"});
-  CsvWriter visibility_csv(
-      take / "truth" / "visibility.csv",
-      {"frame", "camera", "marker", "visible", "visible_fraction", "u_px", "v_px"});
+  CsvWriter visibility_csv(take / "truth" / "visibility.csv",
+                           {"frame", "camera", "marker", "visible", "visible_fraction", "u_px",
+                            "v_px", "view_angle_deg"});
   std::vector<std::unique_ptr<FrameSink>> sinks;
   for (int camera = 0; camera < rig.size(); ++camera) {
     const Camera& c = rig.cameras[camera];
@@ -148,7 +194,7 @@ WrittenTake WriteTake(const Rig& rig, const std::string& name, int frames, int s
         visibility_csv.AddRow({frame, camera, "m" + std::to_string(m),
                                static_cast<bool>(truth.visible[camera][m]),
                                truth.visible_fraction[camera][m], truth.centre_px[camera][m].x(),
-                               truth.centre_px[camera][m].y()});
+                               truth.centre_px[camera][m].y(), truth.view_angle_deg[camera][m]});
       }
     }
     for (int camera = 0; camera < rig.size(); ++camera) {
