@@ -113,9 +113,10 @@ TEST_F(StandardTake, CentroidErrorMeetsTheTarget) {
 }
 
 // The recall target. Not met yet. Of the whole take's 582 missed markers, 484 are seen
-// 60-70 deg from face on: 233 of these stand no more above the skin than lit skin does (contrast
-// under 35, or faint and weak) and 100 leave no edge region at all. 113 of the 582 merge with a
-// lit lip or lid beside them into one region too long to be a disc (48 seen under 60 deg).
+// 60-70 deg from face on: 226 of these stand no more above the skin than lit skin does (148 under
+// 35 grey levels of contrast, 78 faint and weak) and 100 leave no edge region at all. 113 of the
+// 582 merge with a lit lip or lid beside them into one region too long to be a disc (48 seen
+// under 60 deg).
 TEST_F(StandardTake, DISABLED_RecallMeetsTheTarget) {
   const nlohmann::json& a = *accuracy_;
   EXPECT_GE(a["recall"].get<double>(), 0.995) << a.dump();
