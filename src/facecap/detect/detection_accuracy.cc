@@ -21,6 +21,12 @@ void DetectionAccuracyOptions::Check() const {
                    "must be at least two increasing angles, the first 0");
 }
 
+int ViewAngleBand(std::span<const double> edges_deg, double angle_deg) {
+  const auto above = std::upper_bound(edges_deg.begin(), edges_deg.end(), angle_deg);
+  return std::clamp(static_cast<int>(above - edges_deg.begin()) - 1, 0,
+                    static_cast<int>(edges_deg.size()) - 2);
+}
+
 std::string DetectionAccuracy::ToJson() const {
   std::ostringstream out;
   out.precision(6);
@@ -97,10 +103,7 @@ void DetectionAccuracyEvaluator::AddImage(const std::vector<TruthProjection>& tr
     if (!truth[t].visible) continue;
     ++sums_.visible;
     if (truth_taken[t]) ++sums_.visible_found;
-    // The band whose upper edge is the first above the angle; the last band takes the rest.
-    const auto above = std::upper_bound(edges.begin(), edges.end(), truth[t].view_angle_deg);
-    const size_t band = std::clamp<std::ptrdiff_t>(above - edges.begin() - 1, 0,
-                                                   static_cast<std::ptrdiff_t>(edges.size()) - 2);
+    const int band = ViewAngleBand(edges, truth[t].view_angle_deg);
     ++sums_.recall_by_view_angle[band].visible;
     if (truth_taken[t]) ++sums_.recall_by_view_angle[band].found;
   }

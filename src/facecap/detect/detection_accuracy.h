@@ -6,6 +6,7 @@
 // detection is matched to the nearest truth projection within match_radius_px, one to one (pairs
 // taken nearest first).
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,10 @@ struct DetectionAccuracyOptions {
   // Throws facecap::Error (kBadInput) naming the field when a value is out of range.
   void Check() const;
 };
+
+// The band of `angle_deg` among increasing `edges_deg` (the first 0): b where edges_deg[b] <=
+// angle_deg < edges_deg[b + 1], the last band taking the angles beyond.
+int ViewAngleBand(std::span<const double> edges_deg, double angle_deg);
 
 // The recall over the visible markers seen between two view angles, [from_deg, to_deg).
 struct ViewAngleRecall {

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 
+#include "facecap/detect/detection_accuracy.h"
 #include "facecap/detect/take_marker_detector.h"
 #include "facecap/io/csv.h"
 #include "facecap/io/take_reader.h"
@@ -261,8 +262,7 @@ ReconstructionEvaluation EvaluateFrameReconstruction(
     if (visible_in >= 2) {
       ++result.markers_in_two_views;
       result.markers_reconstructed += marker_matched[m];
-      int band = 0;
-      while (band + 1 < kViewAngleBands && second_deg >= kViewAngleBandEdgesDeg[band + 1]) ++band;
+      const int band = ViewAngleBand(kViewAngleBandEdgesDeg, second_deg);
       ++result.markers_in_two_views_by_angle[band];
       result.markers_reconstructed_by_angle[band] += marker_matched[m];
     }
