@@ -10,6 +10,7 @@
 
 #include "facecap/face/face_model.h"
 #include "facecap/pipeline/frame_set_processor.h"
+#include "facecap/pipeline/parallel_for.h"
 #include "facecap/pipeline/standard_take.h"
 
 namespace facecap {
@@ -47,7 +48,7 @@ void BM_PipelineWindowMode(benchmark::State& state) { RunPasses(state, PipelineO
 
 void BM_PipelineWindowModeCamerasInParallel(benchmark::State& state) {
   PipelineOptions options;
-  options.threads = 3;
+  options.threads = ThreadsForTasks(3);
   RunPasses(state, options);
 }
 

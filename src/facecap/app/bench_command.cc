@@ -15,6 +15,7 @@
 #include "facecap/detect/opencv_baseline.h"
 #include "facecap/face/face_model.h"
 #include "facecap/io/take_reader.h"
+#include "facecap/pipeline/parallel_for.h"
 #include "facecap/pipeline/pipeline_speed.h"
 #include "facecap/util/error.h"
 
@@ -113,7 +114,7 @@ void RunPipelineBench(int frames, double seconds) {
   PipelineOptions single;
   const PipelineSpeed one = MeasurePipelineSpeed(take, model, single, seconds);
   PipelineOptions parallel = single;
-  parallel.threads = static_cast<int>(take.rig.cameras.size());
+  parallel.threads = ThreadsForTasks(static_cast<int>(take.rig.cameras.size()));
   const PipelineSpeed many = MeasurePipelineSpeed(take, model, parallel, seconds);
   PipelineOptions full = single;
   full.window_mode = false;

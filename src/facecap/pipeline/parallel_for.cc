@@ -1,5 +1,7 @@
 #include "facecap/pipeline/parallel_for.h"
 
+#include <algorithm>
+
 namespace facecap {
 
 ParallelFor::ParallelFor(int threads) {
@@ -70,6 +72,11 @@ void ParallelFor::Run(int count, const std::function<void(int)>& task) {
   done_.wait(lock, [&] { return finished_ == count_; });
   count_ = 0;
   if (error_) std::rethrow_exception(error_);
+}
+
+int ThreadsForTasks(int tasks) {
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());  // 0: unknown.
+  return std::max(1, std::min(tasks, cores > 0 ? cores : tasks));
 }
 
 }  // namespace facecap

@@ -43,4 +43,9 @@ class ParallelFor {
   std::exception_ptr error_;
 };
 
+// Threads for `tasks` tasks at once: one each, but no more than the machine runs at once. On 2
+// cores, the 3 cameras' marker extraction on 3 threads gave 430 frame-sets/s (`facecap bench`)
+// and on 2 threads 510-530, in the same minutes: a third thread only takes turns with the others.
+int ThreadsForTasks(int tasks);
+
 }  // namespace facecap
