@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "facecap/pipeline/fitted_face_acquisition.h"
 #include "facecap/track/face_template.h"
 #include "facecap/util/error.h"
 
@@ -30,6 +31,12 @@ void PipelineOptions::Check() const {
   if (threads < 1) throw BadInput("pipeline options: threads", "must be at least 1");
   if (min_paired_area_px < 0) {
     throw BadInput("pipeline options: min_paired_area_px", "must be >= 0");
+  }
+  if (!(fitted_face_radius_mm >= 0) || !std::isfinite(fitted_face_radius_mm)) {
+    throw BadInput("pipeline options: fitted_face_radius_mm", "must be finite and >= 0 (0: off)");
+  }
+  if (!(fitted_face_max_standard_error >= 0)) {
+    throw BadInput("pipeline options: fitted_face_max_standard_error", "must be >= 0");
   }
   if (!(release_residual_mm > 0)) {
     throw BadInput("pipeline options: release_residual_mm", "must be > 0");
@@ -138,6 +145,31 @@ void FrameSetProcessor::Reconstruct(FrameSetResult* result) {
   times_.reconstruct_s += SecondsSince(start);
 }
 
+void FrameSetProcessor::AcquireAtTheFittedFace(const ExpressionFrame& expression,
+                                               TrackedFrame* tracked) const {
+  const std::vector<int> point_of_marker = PointsAtTheFittedFace(
+      *tracked, tracker_.neutral_in_face(), expression.fitted_displacement_mm,
+      expression.weighed->marker_standard_error_per_mm, points_in_rig_,
+      options_.fitted_face_max_standard_error, options_.fitted_face_radius_mm);
+  const Rigid3 face_from_rig = tracked->rig_from_face.Inverse();
+  std::vector<Eigen::Vector3d>& distractors = tracked->distractors_in_face;
+  for (size_t m = 0; m < point_of_marker.size(); ++m) {
+    const int p = point_of_marker[m];
+    if (p < 0) continue;
+    TrackedMarker& marker = tracked->markers[m];
+    marker.state = TrackedMarkerState::kRecovered;
+    marker.point = p;
+    marker.position_in_rig = points_in_rig_[p];
+    const Eigen::Vector3d in_face = face_from_rig * marker.position_in_rig;
+    marker.displacement_in_face = in_face - tracker_.neutral_in_face()[m];
+    ++tracked->acquired_at_fitted_face;
+    // The point is the marker's now, not a spurious point for the next frame to expect.
+    std::erase_if(distractors, [&](const Eigen::Vector3d& distractor) {
+      return (distractor - in_face).squaredNorm() < 1e-12;
+    });
+  }
+}
+
 FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
                                           std::span<const cv::Mat> images) {
   if (images.size() != rig_.cameras.size()) {
@@ -212,6 +244,7 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
            MarkersFarFromTheFit(result.expression, displacements, options_.release_residual_mm)) {
         result.tracked.markers[m] = TrackedMarker{};
       }
+      AcquireAtTheFittedFace(result.expression, &result.tracked);
     }
     times_.solve_s += SecondsSince(start);
   }

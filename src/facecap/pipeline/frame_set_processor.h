@@ -79,6 +79,14 @@ struct PipelineOptions {
   // 0, 0, 0 (a mouth corner that followed the fold's point for 40 frames) for at most 10 samples
   // more reported missing per take; on the standard take 5 samples.
   double release_residual_mm = 4.0;
+  // A marker the frame left missing takes the point alone within fitted_face_radius_mm of its
+  // place on the fitted face, where the seen markers place it (its standard error at most
+  // fitted_face_max_standard_error, mm per mm of marker noise) and the point is no other
+  // marker's (fitted_face_acquisition.h); a radius of 0: off. Without the limit on the standard
+  // error, a radius of 2 mm took 4 points 1.6-2.1 mm from their marker's truth (one view off) on
+  // stress seed 1, 1.5 mm none.
+  double fitted_face_radius_mm = 1.5;
+  double fitted_face_max_standard_error = 10.0;
   // Examine windows around the tracker's predictions when it has them (NOTES.md 7); false:
   // the whole images every frame (the baseline of the benchmark).
   bool window_mode = true;
@@ -134,6 +142,9 @@ class FrameSetProcessor {
  private:
   void DetectAll(std::span<const cv::Mat> images, const TrackerPrediction* prediction);
   void Reconstruct(FrameSetResult* result);
+  // After a solve: the missing markers' points at the fitted face (fitted_face_acquisition.h),
+  // as recovered markers.
+  void AcquireAtTheFittedFace(const ExpressionFrame& expression, TrackedFrame* tracked) const;
 
   Rig rig_;
   PipelineOptions options_;

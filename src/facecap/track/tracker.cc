@@ -835,6 +835,7 @@ void Tracker::Commit(const TrackedFrame& result) {
   summary_.recoveries["eye"] +=
       (result.eye_recovered[0] ? 1 : 0) + (result.eye_recovered[1] ? 1 : 0);
   summary_.recoveries["mouth"] += result.mouth_recovered ? 1 : 0;
+  summary_.recoveries["fitted_face"] += result.acquired_at_fitted_face;
   distractors_in_face_ = result.distractors_in_face;
   GoodFrame good;
   good.frame = result.frame;

@@ -196,6 +196,9 @@ struct TrackedFrame {
   // Recovery events: an eye (0 left, 1 right) or the mouth that had markers recovered.
   std::array<bool, 2> eye_recovered = {false, false};
   bool mouth_recovered = false;
+  // Missing markers the pipeline found where the muscle solve's fitted face puts them
+  // (pipeline/fitted_face_acquisition.h), recovered markers too.
+  int acquired_at_fitted_face = 0;
   // The points no marker took, in the face frame: spurious points (a lit eyelid or lip seen by
   // two cameras, a wrong correspondence) that the next frame's matching expects again.
   std::vector<Eigen::Vector3d> distractors_in_face;
@@ -209,8 +212,9 @@ struct TrackingSummary {
   int unlabelled_frames = 0;  // Frames before it.
   int discarded_frames = 0;
   std::map<int, int> cases = {{1, 0}, {2, 0}, {3, 0}};  // Frames served, keyed by case.
-  // Recovery events (frames x eyes with markers recovered, frames with mouth markers recovered).
-  std::map<std::string, int> recoveries = {{"eye", 0}, {"mouth", 0}};
+  // Recovery events (frames x eyes with markers recovered, frames with mouth markers recovered,
+  // markers found at the fitted face).
+  std::map<std::string, int> recoveries = {{"eye", 0}, {"mouth", 0}, {"fitted_face", 0}};
   int64_t measured_samples = 0;
   int64_t recovered_samples = 0;
   int64_t missing_samples = 0;  // Marker-frames of labelled frames with no position.
