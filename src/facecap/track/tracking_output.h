@@ -34,7 +34,7 @@ void WriteHeadPoseCsv(const std::filesystem::path& path, std::span<const Tracked
 void WriteEyesCsv(const std::filesystem::path& path, std::span<const TrackedFrame> frames);
 
 // {"frames", "initial_frame", "unlabelled_frames", "discarded_frames", "cases": {"1", "2", "3"},
-//  "recoveries": {"eye", "mouth"}, "samples": {"measured", "recovered", "missing"}}.
+//  "recoveries": {"eye", "mouth", "fitted_face"}, "samples": {"measured", "recovered", "missing"}}.
 nlohmann::json TrackingSummaryToJson(const TrackingSummary& summary);
 
 }  // namespace facecap
