@@ -20,11 +20,12 @@ add_custom_command(
   VERBATIM)
 
 facecap_library(io SOURCES csv.cc frame_source.cc frame_sink.cc matroska_uids.cc take_folder.cc take_reader.cc
+                frame_set_prefetcher.cc
                 marker_trajectories.cc c3d.cc trc.cc animated_glb.cc base64.cc page_template.cc
                 viewer_page.cc report_page.cc
                 ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc
                 DEPS facecap_camera facecap_util ${OpenCV_LIBS} TinyGLTF::TinyGLTF
-                     nlohmann_json::nlohmann_json)
+                     nlohmann_json::nlohmann_json Threads::Threads)
 facecap_test(io csv_test)
 facecap_test(io frame_io_test)
 facecap_test(io take_reader_test)

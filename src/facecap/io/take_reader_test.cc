@@ -6,6 +6,7 @@
 
 #include "facecap/camera/rig_io.h"
 #include "facecap/camera/standard_rigs.h"
+#include "facecap/io/frame_set_prefetcher.h"
 #include "facecap/io/frame_sink.h"
 #include "facecap/util/error.h"
 
@@ -126,6 +127,55 @@ TEST(TakeReaderTest, TruncatedVideoInTakeNamesFileAndFrame) {
     FAIL();
   } catch (const Error& error) {
     EXPECT_NE(std::string(error.what()).find("cam0.mkv: frame"), std::string::npos) << error.what();
+  }
+}
+
+TEST(FrameSetPrefetcherTest, GivesTheFrameSetsTheReaderGivesInOrder) {
+  const fs::path take = MakeTake("prefetch", {7, 7, 7});
+  TakeReader reader(take), direct(take);
+  FrameSetPrefetcher prefetcher(reader, 7, 2);
+  for (int frame = 0; frame < 7; ++frame) {
+    const std::vector<cv::Mat> ahead = prefetcher.Next();
+    const std::vector<cv::Mat> expected = direct.ReadFrameSet(frame);
+    ASSERT_EQ(ahead.size(), 3u);
+    for (int camera = 0; camera < 3; ++camera) {
+      EXPECT_EQ(cv::norm(ahead[camera], expected[camera], cv::NORM_INF), 0)
+          << "frame " << frame << " camera " << camera;
+    }
+  }
+  EXPECT_THROW(prefetcher.Next(), Error);
+}
+
+TEST(FrameSetPrefetcherTest, StopsWhenATakeIsReadOnlyInPart) {
+  const fs::path take = MakeTake("prefetch_part", {6, 6, 6});
+  TakeReader reader(take);
+  FrameSetPrefetcher prefetcher(reader, 6, 1);
+  EXPECT_EQ(cv::norm(prefetcher.Next()[2], Frame(2, 0), cv::NORM_INF), 0);
+  // The destructor stops the threads waiting to decode ahead.
+}
+
+TEST(FrameSetPrefetcherTest, RethrowsADecodingErrorAtItsFrame) {
+  const fs::path take = MakeTake("prefetch_truncated", {6, 6, 6});
+  fs::resize_file(TakeVideoPath(take, 0), fs::file_size(TakeVideoPath(take, 0)) / 3);
+  TakeReader reader(take), direct(take);
+  int direct_frames = 0;
+  try {
+    for (; direct_frames < direct.frame_count(); ++direct_frames)
+      direct.ReadFrameSet(direct_frames);
+  } catch (const Error&) {
+  }
+  ASSERT_LT(direct_frames, 6);
+  FrameSetPrefetcher prefetcher(reader, reader.frame_count());
+  for (int frame = 0; frame < direct_frames; ++frame) {
+    EXPECT_EQ(cv::norm(prefetcher.Next()[0], Frame(0, frame), cv::NORM_INF), 0) << frame;
+  }
+  try {
+    prefetcher.Next();
+    FAIL() << "the frame after the last decodable one";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("cam0.mkv: frame " + std::to_string(direct_frames)),
+              std::string::npos)
+        << error.what();
   }
 }
 

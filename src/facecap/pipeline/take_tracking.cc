@@ -12,6 +12,7 @@
 #include "facecap/face/marker_layout.h"
 #include "facecap/io/c3d.h"
 #include "facecap/io/csv.h"
+#include "facecap/io/frame_set_prefetcher.h"
 #include "facecap/io/report_page.h"
 #include "facecap/io/take_reader.h"
 #include "facecap/io/trc.h"
@@ -214,9 +215,11 @@ nlohmann::ordered_json TrackTake(const fs::path& take, const fs::path& out,
   int full_frame_sets = 0;
   std::optional<ProgressBar> progress;
   if (options.show_progress) progress.emplace("track", frames, "frame-sets");
+  // Decoding runs ahead on threads of its own; read_s is the time spent waiting for it.
+  FrameSetPrefetcher prefetcher(reader, frames);
   for (int f = 0; f < frames; ++f) {
     auto start = Clock::now();
-    const std::vector<cv::Mat> images = reader.ReadFrameSet(f);
+    const std::vector<cv::Mat> images = prefetcher.Next();
     read_s += SecondsSince(start);
     FrameSetResult result = processor.Process(f, f / options.fps, images);
     reprojection_sum_squares +=
