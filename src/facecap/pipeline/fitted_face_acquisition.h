@@ -17,7 +17,8 @@
 // through a fast turn onto the nasolabial fold's point (one identity swap). Only the markers
 // the seen markers place are taken (standard error at most 10): 86 and 261 marker-frames left,
 // markers re-acquired within 3 frames 51 -> 52 of 58 on the standard take and 466 -> 470 of 615
-// on stress seeds 1-5, no swap, no label more off.
+// on stress seeds 1-5, no swap; labels within 1.5 mm 99.89% on the standard take as before,
+// 97.32-97.55% on the stress seeds against 97.34-97.56% (a few more samples, some a view off).
 
 #include <Eigen/Core>
 #include <span>
