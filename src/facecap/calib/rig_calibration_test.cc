@@ -112,7 +112,9 @@ TEST(RigCalibrationTest, EstimatesK3WhereTheCornersShowIt) {
     std::cout << camera.name << ": k3 evidence " << camera.k3_evidence << ", k3 "
               << calibration.rig.cameras[c].distortion.k3 << "\n";
     EXPECT_EQ(camera.k3_estimated, c == 1) << camera.name;
-    if (c != 1) EXPECT_EQ(calibration.rig.cameras[c].distortion.k3, 0.0) << camera.name;
+    if (c != 1) {
+      EXPECT_EQ(calibration.rig.cameras[c].distortion.k3, 0.0) << camera.name;
+    }
   }
   EXPECT_NEAR(calibration.rig.cameras[1].distortion.k3, 6.0, 2.0);
   const double model_px = PrintAccuracy(truth, calibration, "k3 where shown").MaxModelPx();

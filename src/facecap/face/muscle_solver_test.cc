@@ -216,7 +216,9 @@ TEST(MuscleSolver, TheMarkerStandardErrorIsThatOfTheFittedDisplacement) {
   for (int i = 0; i < 50; ++i) own[i] = basis.block<3, 1>(3 * i, 2).isZero();
   const MuscleSolverMarkers without = solver.Weigh(std::span<const bool>(own, 50));
   for (int i = 0; i < 50; ++i) {
-    if (!own[i]) EXPECT_GT(without.marker_standard_error_per_mm[i], 50.0) << "marker " << i;
+    if (!own[i]) {
+      EXPECT_GT(without.marker_standard_error_per_mm[i], 50.0) << "marker " << i;
+    }
   }
 }
 

@@ -43,7 +43,9 @@ TEST(ParallelFor, ThreadsForTasksAreAtMostTheTasksAndTheCores) {
     const int threads = ThreadsForTasks(tasks);
     EXPECT_GE(threads, 1);
     EXPECT_LE(threads, tasks);
-    if (cores > 0) EXPECT_EQ(threads, std::min(tasks, cores));
+    if (cores > 0) {
+      EXPECT_EQ(threads, std::min(tasks, cores));
+    }
   }
   EXPECT_EQ(ThreadsForTasks(0), 1);
 }

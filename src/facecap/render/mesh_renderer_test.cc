@@ -21,8 +21,8 @@ void AddSquare(const Camera& camera, double depth, double size, Eigen::Vector2d 
                std::vector<Eigen::Vector3i>* triangles) {
   const Rigid3 rig_from_cam = camera.cam_from_rig.Inverse();
   const int first = static_cast<int>(positions->size());
-  for (const Eigen::Vector2d corner : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1),
-                                       Eigen::Vector2d(1, 1), Eigen::Vector2d(-1, 1)}) {
+  for (const Eigen::Vector2d& corner : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1),
+                                        Eigen::Vector2d(1, 1), Eigen::Vector2d(-1, 1)}) {
     const Eigen::Vector2d xy = offset + 0.5 * size * corner;
     positions->push_back(rig_from_cam * Eigen::Vector3d(xy.x(), xy.y(), depth));
     normals->push_back(rig_from_cam.rotation * Eigen::Vector3d(0, 0, -1));

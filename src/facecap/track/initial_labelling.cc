@@ -25,7 +25,7 @@ std::vector<Rigid3> SignAlternatives(std::span<const Eigen::Vector3d> positions_
   const Eigen::Matrix3d axes =
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors();
   std::vector<Rigid3> alternatives = {rig_from_face};
-  for (const Eigen::Vector3d signs :
+  for (const Eigen::Vector3d& signs :
        {Eigen::Vector3d(1, -1, -1), Eigen::Vector3d(-1, 1, -1), Eigen::Vector3d(-1, -1, 1)}) {
     const Eigen::Matrix3d half_turn = axes * signs.asDiagonal() * axes.transpose();
     const Rigid3 face_flip(half_turn, centroid - half_turn * centroid);

@@ -19,7 +19,7 @@ class TrackingOutputTest : public ::testing::Test {
     std::filesystem::create_directories(dir_);
     layout_ = MakeTestTemplate();
     TakeScript script;
-    script.rig_from_face = [](int f) { return HeadPose(f, 0, 0, {f, 0, 0}); };
+    script.rig_from_face = [](int f) { return HeadPose(f, 0, 0, {static_cast<double>(f), 0, 0}); };
     script.expression = [](int f) { return TestExpression{0, 0, 0, f == 4 ? 0.9 : 0.0, 0}; };
     const int nose = layout_.IndexOf("nose_tip");
     script.hidden = [=](int m, int f) { return (f == 0 && m % 2 == 0) || (f == 3 && m == nose); };
@@ -87,7 +87,9 @@ TEST_F(TrackingOutputTest, TrajectoriesAndSummary) {
     for (int m = 0; m < 50; ++m) {
       const MarkerSample& sample = trajectories.samples[f][m];
       EXPECT_EQ(sample.valid, frames_[f].labelled && frames_[f].markers[m].valid());
-      if (sample.valid) EXPECT_EQ(sample.position_mm, frames_[f].markers[m].position_in_rig);
+      if (sample.valid) {
+        EXPECT_EQ(sample.position_mm, frames_[f].markers[m].position_in_rig);
+      }
     }
   }
   EXPECT_FALSE(trajectories.samples[3][6].valid);
