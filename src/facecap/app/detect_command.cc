@@ -284,6 +284,12 @@ void AddDetectCommand(CLI::App& app) {
                    "minor/major axis ratio of the weighted second moments, at least")
       ->capture_default_str();
   detect
+      ->add_option("--split-depth", d.split_min_depth,
+                   "split a region holding several markers (touching, or joined by a lit lip) at "
+                   "the saddles between maxima standing at least this many grey levels above "
+                   "them; 0: no splitting")
+      ->capture_default_str();
+  detect
       ->add_option("--max-candidates", d.max_candidates,
                    "regions measured per image at most (bounds the time on noise)")
       ->capture_default_str();

@@ -1,4 +1,4 @@
-facecap_library(detect SOURCES marker_detector.cc rim_ellipse_fit.cc edge_bits_avx2.cc faint_detections.cc take_marker_detector.cc
+facecap_library(detect SOURCES marker_detector.cc marker_cores.cc rim_ellipse_fit.cc edge_bits_avx2.cc faint_detections.cc take_marker_detector.cc
                         synthetic_markers.cc detection_accuracy.cc
                 DEPS facecap_util Eigen3::Eigen opencv_core opencv_imgproc)
 
@@ -11,6 +11,7 @@ endif()
 facecap_test(detect marker_detector_test DEPS facecap_detect_reference)
 facecap_test(detect detection_accuracy_test)
 facecap_test(detect faint_detections_test)
+facecap_test(detect marker_cores_test)
 facecap_test(detect edge_bits_avx2_test)
 facecap_test(detect rim_ellipse_fit_test)
 

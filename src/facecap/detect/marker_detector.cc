@@ -6,13 +6,13 @@
 #include <cstring>
 #include <limits>
 #include <opencv2/imgproc.hpp>
-#include <optional>
 #include <string>
 #include <unordered_map>
 
 #include "facecap/detect/bilinear_grey.h"
 #include "facecap/detect/edge_bits_avx2.h"
 #include "facecap/detect/faint_detections.h"
+#include "facecap/detect/marker_cores.h"
 #include "facecap/detect/rim_ellipse_fit.h"
 #include "facecap/util/error.h"
 
@@ -194,6 +194,10 @@ void MarkerDetectorOptions::Check() const {
     throw fail("max_centre_grey", "must be in [0, 255]");
   if (!(min_roundness >= 0 && min_roundness <= 1)) throw fail("min_roundness", "must be in [0, 1]");
   if (max_candidates < 1) throw fail("max_candidates", "must be >= 1");
+  if (split_min_depth < 0 || split_min_depth > 255)
+    throw fail("split_min_depth", "must be in [0, 255] (0: regions are not split)");
+  if (!(split_below_roundness >= 0 && split_below_roundness <= 1))
+    throw fail("split_below_roundness", "must be in [0, 1]");
   if (!(window_full_frame_share >= 0)) throw fail("window_full_frame_share", "must be >= 0");
 }
 
@@ -231,9 +235,12 @@ struct MarkerDetector::Scratch {
   std::vector<RingPixel> ring_pixels;
   std::vector<double> residuals, ring_residuals;
   std::vector<int> bins;
-  std::vector<uint64_t> mask_self, mask_other, mask_grown, mask_outer, mask_near_other, mask_tmp;
-  // Window mode: every region measured in this call, by key (nullopt: rejected).
-  std::unordered_map<int64_t, std::optional<MarkerDetection>> measured_regions;
+  std::vector<uint64_t> mask_region, mask_self, mask_other, mask_grown, mask_outer, mask_near_other,
+      mask_tmp;
+  std::vector<CorePixel> core_pixels;
+  MarkerCoresScratch marker_cores;
+  // Window mode: what every region measured in this call holds, by key.
+  std::unordered_map<int64_t, std::vector<MarkerDetection>> measured_regions;
 };
 
 namespace {
@@ -787,80 +794,61 @@ double MiddleElement(std::vector<double>& values, std::vector<int>& bins) {
   return values[rank];
 }
 
-// Sub-pixel measurement of one candidate region (see MarkerDetectorOptions); false when it fails
-// a check. Reads s.closed over `rect` (which holds the region and its margin) and the region's
-// filled runs.
-bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Component& component,
-                      const MarkerDetectorOptions& options, MarkerDetector::Scratch& s,
-                      MarkerDetection& detection) {
-  const int grow = options.centroid_grow_px, ring = options.background_ring_px;
-  const int margin = MeasureMargin(options);
-  const PixelRect patch = {
-      std::max(component.bbox.x0 - margin, rect.x0), std::max(component.bbox.y0 - margin, rect.y0),
-      std::min(component.bbox.x1 + margin, rect.x1), std::min(component.bbox.y1 + margin, rect.y1)};
-  const int pw = patch.width(), ph = patch.height();
-  // Bit masks over the patch (ms words a row): the region, the closed edges of anything else,
-  // the region grown by `grow` and by `grow + ring` (dilations by the 3x3 square: chessboard
-  // distance), and the 3x3 neighbourhood of the other edges. Pixels beyond the patch count as 0.
-  const int ms = RowWords(pw);
-  const size_t size = static_cast<size_t>(ms) * ph;
-  for (std::vector<uint64_t>* mask :
-       {&s.mask_self, &s.mask_other, &s.mask_grown, &s.mask_outer, &s.mask_near_other, &s.mask_tmp})
-    mask->resize(size);
-  uint64_t* self = s.mask_self.data();
-  uint64_t* other = s.mask_other.data();
-  std::fill(self, self + size, 0);
-  const int from = patch.x0 - rect.x0;
-  for (int j = 0; j < ph; ++j) {
-    const uint64_t* closed =
-        s.closed.data() + static_cast<size_t>(patch.y0 + j - rect.y0) * s.stride;
-    uint64_t* row = other + static_cast<size_t>(j) * ms;
-    for (int q = 0; q < ms - 1; ++q) row[q] = q * 64 < pw ? Read64(closed, from + q * 64) : 0;
-    row[ms - 1] = 0;
-    ClearTail(row, ms, pw);
-  }
-  for (int k = component.first_run; k >= 0; k = s.next_run[k]) {
-    const Run& run = s.filled_runs[k];
-    uint64_t* self_row = self + static_cast<size_t>(rect.y0 + s.run_row[k] - patch.y0) * ms;
-    SetBits(self_row, rect.x0 + run.x0 - patch.x0, rect.x0 + run.x1 - patch.x0);
-  }
-  for (int y = component.bbox.y0; y < component.bbox.y1; ++y) {
-    const uint64_t* self_row = self + static_cast<size_t>(y - patch.y0) * ms;
-    uint64_t* other_row = other + static_cast<size_t>(y - patch.y0) * ms;
-    for (int q = 0; q < ms; ++q) other_row[q] &= ~self_row[q];
-  }
-  auto dilate = [&](const uint64_t* source, uint64_t* target) {
-    if (ms == 2) {  // The patch fits one word a row (pw <= 64): nearly every marker.
-      const uint64_t tail = LowBits(pw);
-      for (int j = 0; j < ph; ++j) {
-        uint64_t a = source[2 * j];
-        if (j > 0) a |= source[2 * j - 2];
-        if (j + 1 < ph) a |= source[2 * j + 2];
-        target[2 * j] = (a | a << 1 | a >> 1) & tail;
-        target[2 * j + 1] = 0;
-      }
-      return;
-    }
-    uint64_t* column_or = s.or_row.data();
+// The 3x3 dilation of a bit mask over a patch of pw x ph pixels, ms words a row; pixels beyond
+// the patch count as 0. `column_or` holds ms words.
+void Dilate(const uint64_t* source, uint64_t* target, int ms, int pw, int ph, uint64_t* column_or) {
+  if (ms == 2) {  // The patch fits one word a row (pw <= 64): nearly every marker.
+    const uint64_t tail = LowBits(pw);
     for (int j = 0; j < ph; ++j) {
-      const uint64_t* r1 = source + static_cast<size_t>(j) * ms;
-      for (int q = 0; q < ms; ++q) column_or[q] = r1[q];
-      if (j > 0)
-        for (int q = 0; q < ms; ++q) column_or[q] |= r1[q - ms];
-      if (j + 1 < ph)
-        for (int q = 0; q < ms; ++q) column_or[q] |= r1[q + ms];
-      uint64_t* out = target + static_cast<size_t>(j) * ms;
-      uint64_t previous = 0;
-      for (int q = 0; q + 1 < ms; ++q) {
-        const uint64_t a = column_or[q], next = column_or[q + 1];
-        out[q] = a | (a << 1 | previous >> 63) | (a >> 1 | next << 63);
-        previous = a;
-      }
-      out[ms - 1] = 0;
-      ClearTail(out, ms, pw);
+      uint64_t a = source[2 * j];
+      if (j > 0) a |= source[2 * j - 2];
+      if (j + 1 < ph) a |= source[2 * j + 2];
+      target[2 * j] = (a | a << 1 | a >> 1) & tail;
+      target[2 * j + 1] = 0;
     }
+    return;
+  }
+  for (int j = 0; j < ph; ++j) {
+    const uint64_t* r1 = source + static_cast<size_t>(j) * ms;
+    for (int q = 0; q < ms; ++q) column_or[q] = r1[q];
+    if (j > 0)
+      for (int q = 0; q < ms; ++q) column_or[q] |= r1[q - ms];
+    if (j + 1 < ph)
+      for (int q = 0; q < ms; ++q) column_or[q] |= r1[q + ms];
+    uint64_t* out = target + static_cast<size_t>(j) * ms;
+    uint64_t previous = 0;
+    for (int q = 0; q + 1 < ms; ++q) {
+      const uint64_t a = column_or[q], next = column_or[q + 1];
+      out[q] = a | (a << 1 | previous >> 63) | (a >> 1 | next << 63);
+      previous = a;
+    }
+    out[ms - 1] = 0;
+    ClearTail(out, ms, pw);
+  }
+}
+
+// A measured patch: where it lies in the image, its size in pixels and in words a row.
+struct Patch {
+  PixelRect rect;
+  int ms = 0;
+  size_t size() const { return static_cast<size_t>(ms) * rect.height(); }
+};
+
+// Sub-pixel measurement of one region (see MarkerDetectorOptions) whose pixels are set in
+// s.mask_self over `patch`, s.mask_other holding the closed edges of everything else; false when
+// it fails a check.
+bool MeasureRegion(const cv::Mat& grey, const Patch& patch_mask, const PixelRect& bbox, int area,
+                   const MarkerDetectorOptions& options, MarkerDetector::Scratch& s,
+                   MarkerDetection& detection) {
+  const int grow = options.centroid_grow_px, ring = options.background_ring_px;
+  const PixelRect& patch = patch_mask.rect;
+  const int pw = patch.width(), ph = patch.height(), ms = patch_mask.ms;
+  const size_t size = patch_mask.size();
+  const uint64_t* self = s.mask_self.data();
+  const uint64_t* other = s.mask_other.data();
+  const auto dilate = [&](const uint64_t* source, uint64_t* target) {
+    Dilate(source, target, ms, pw, ph, s.or_row.data());
   };
-  EnsureRowBuffers(s, pw);
   std::memcpy(s.mask_grown.data(), self, size * sizeof(uint64_t));
   for (int k = 0; k < grow; ++k) {
     dilate(s.mask_grown.data(), s.mask_tmp.data());
@@ -878,8 +866,8 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
 
   // Coordinates relative to a pixel at the region's box centre keep the sums small and the
   // normal equations well conditioned; integers, so that the sums are exact.
-  const int ox = (component.bbox.x0 + component.bbox.x1 - 1) / 2;
-  const int oy = (component.bbox.y0 + component.bbox.y1 - 1) / 2;
+  const int ox = (bbox.x0 + bbox.x1 - 1) / 2;
+  const int oy = (bbox.y0 + bbox.y1 - 1) / 2;
 
   // Background plane a + b u + c v over the ring: the pixels of the outer growth beyond the
   // grown region, away from other edges. Least squares, then once more without the ring pixels
@@ -1019,11 +1007,124 @@ bool MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
     FitRimEllipseCentre(grey, {detection.x_px, detection.y_px, cuu, cuv, cvv}, options.polarity,
                         &detection.x_px, &detection.y_px);
 
-  detection.area_px = component.area;
-  const PixelRect& b = component.bbox;
+  detection.area_px = area;
   detection.touches_image_border =
-      b.x0 <= 1 || b.y0 <= 1 || b.x1 >= grey.cols - 1 || b.y1 >= grey.rows - 1;
+      bbox.x0 <= 1 || bbox.y0 <= 1 || bbox.x1 >= grey.cols - 1 || bbox.y1 >= grey.rows - 1;
   return true;
+}
+
+// Sets s.mask_self to the pixels of `core` (indices into s.core_pixels) grown by one pixel
+// within the region of s.mask_region; returns its area and its box.
+int CoreRegion(const std::vector<int>& core, const Patch& patch_mask, MarkerDetector::Scratch& s,
+               PixelRect* bbox) {
+  const PixelRect& patch = patch_mask.rect;
+  const int ms = patch_mask.ms;
+  std::fill(s.mask_tmp.begin(), s.mask_tmp.begin() + patch_mask.size(), 0);
+  for (const int i : core) {
+    const CorePixel& p = s.core_pixels[i];
+    s.mask_tmp[static_cast<size_t>(p.y - patch.y0) * ms + (p.x - patch.x0) / 64] |=
+        uint64_t{1} << ((p.x - patch.x0) % 64);
+  }
+  Dilate(s.mask_tmp.data(), s.mask_self.data(), ms, patch.width(), patch.height(), s.or_row.data());
+  int area = 0;
+  *bbox = {patch.x1, patch.y1, patch.x0, patch.y0};
+  for (int j = 0; j < patch.height(); ++j) {
+    for (int q = 0; q < ms; ++q) {
+      const size_t at = static_cast<size_t>(j) * ms + q;
+      uint64_t& bits = s.mask_self[at];
+      bits &= s.mask_region[at];
+      if (bits == 0) continue;
+      area += std::popcount(bits);
+      bbox->x0 = std::min(bbox->x0, patch.x0 + q * 64 + std::countr_zero(bits));
+      bbox->x1 = std::max(bbox->x1, patch.x0 + q * 64 + 64 - std::countl_zero(bits));
+      bbox->y0 = std::min(bbox->y0, patch.y0 + j);
+      bbox->y1 = std::max(bbox->y1, patch.y0 + j + 1);
+    }
+  }
+  return area;
+}
+
+// Measures one candidate component, appending what it holds to `detections`: itself, as one
+// marker; or, where it fails as a whole or is less round than split_below_roundness, and holds
+// the cores of several markers (marker_cores.h), each core's marker (itself where none of them
+// passes but it did). Reads s.closed over `rect` (which holds the component
+// and its margin) and the component's filled runs.
+void MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Component& component,
+                      const MarkerDetectorOptions& options, MarkerDetector::Scratch& s,
+                      std::vector<MarkerDetection>& detections) {
+  const int margin = MeasureMargin(options);
+  const PixelRect patch = {
+      std::max(component.bbox.x0 - margin, rect.x0), std::max(component.bbox.y0 - margin, rect.y0),
+      std::min(component.bbox.x1 + margin, rect.x1), std::min(component.bbox.y1 + margin, rect.y1)};
+  const int pw = patch.width(), ph = patch.height();
+  // Bit masks over the patch (ms words a row): the region, the closed edges of anything else,
+  // the region grown by `grow` and by `grow + ring` (dilations by the 3x3 square: chessboard
+  // distance), and the 3x3 neighbourhood of the other edges. Pixels beyond the patch count as 0.
+  const Patch patch_mask = {patch, RowWords(pw)};
+  const int ms = patch_mask.ms;
+  const size_t size = patch_mask.size();
+  for (std::vector<uint64_t>* mask : {&s.mask_region, &s.mask_self, &s.mask_other, &s.mask_grown,
+                                      &s.mask_outer, &s.mask_near_other, &s.mask_tmp})
+    mask->resize(size);
+  EnsureRowBuffers(s, pw);
+  uint64_t* region = s.mask_region.data();
+  uint64_t* other = s.mask_other.data();
+  std::fill(region, region + size, 0);
+  const int from = patch.x0 - rect.x0;
+  for (int j = 0; j < ph; ++j) {
+    const uint64_t* closed =
+        s.closed.data() + static_cast<size_t>(patch.y0 + j - rect.y0) * s.stride;
+    uint64_t* row = other + static_cast<size_t>(j) * ms;
+    for (int q = 0; q < ms - 1; ++q) row[q] = q * 64 < pw ? Read64(closed, from + q * 64) : 0;
+    row[ms - 1] = 0;
+    ClearTail(row, ms, pw);
+  }
+  for (int k = component.first_run; k >= 0; k = s.next_run[k]) {
+    const Run& run = s.filled_runs[k];
+    SetBits(region + static_cast<size_t>(rect.y0 + s.run_row[k] - patch.y0) * ms,
+            rect.x0 + run.x0 - patch.x0, rect.x0 + run.x1 - patch.x0);
+  }
+  for (int y = component.bbox.y0; y < component.bbox.y1; ++y) {
+    const uint64_t* region_row = region + static_cast<size_t>(y - patch.y0) * ms;
+    uint64_t* other_row = other + static_cast<size_t>(y - patch.y0) * ms;
+    for (int q = 0; q < ms; ++q) other_row[q] &= ~region_row[q];
+  }
+
+  MarkerDetection detection;
+  std::copy(region, region + size, s.mask_self.begin());
+  const bool whole =
+      MeasureRegion(grey, patch_mask, component.bbox, component.area, options, s, detection);
+  if (whole &&
+      (options.split_min_depth == 0 || detection.roundness >= options.split_below_roundness)) {
+    detections.push_back(detection);
+    return;
+  }
+  if (options.split_min_depth == 0) return;
+  s.core_pixels.clear();
+  const bool bright = options.polarity == MarkerPolarity::kBright;
+  for (int k = component.first_run; k >= 0; k = s.next_run[k]) {
+    const Run& run = s.filled_runs[k];
+    const int y = rect.y0 + s.run_row[k];
+    const uint8_t* pixels = grey.ptr<uint8_t>(y);
+    for (int x = rect.x0 + run.x0; x < rect.x0 + run.x1; ++x)
+      s.core_pixels.push_back({x, y, bright ? pixels[x] : 255 - pixels[x]});
+  }
+  const std::vector<std::vector<int>> cores =
+      MarkerCores(s.core_pixels, options.split_min_depth, s.marker_cores);
+  if (cores.size() < 2) {
+    if (whole) detections.push_back(detection);
+    return;
+  }
+  const MarkerDetection whole_detection = detection;
+  const size_t before = detections.size();
+  for (const std::vector<int>& core : cores) {
+    PixelRect bbox;
+    const int area = CoreRegion(core, patch_mask, s, &bbox);
+    if (area >= options.min_area_px &&
+        MeasureRegion(grey, patch_mask, bbox, area, options, s, detection))
+      detections.push_back(detection);
+  }
+  if (whole && detections.size() == before) detections.push_back(whole_detection);
 }
 
 const cv::Mat& GreyOf(const cv::Mat& image, MarkerDetector::Scratch& s,
@@ -1108,9 +1209,7 @@ MarkerDetectionResult MarkerDetector::Detect(const cv::Mat& image) {
       break;
     }
     ++result.candidates;
-    MarkerDetection detection;
-    if (MeasureComponent(grey, whole, component, options_, s, detection))
-      result.detections.push_back(detection);
+    MeasureComponent(grey, whole, component, options_, s, result.detections);
   }
   std::sort(result.detections.begin(), result.detections.end(), SortedByRows);
   return result;
@@ -1164,6 +1263,7 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
     MarkerDetection detection;
   };
   std::vector<Found> found;
+  constexpr int64_t kDetectionsPerKey = 64;
   s.measured_regions.clear();
   // Windows whose squares overlap, or come within kGrowStep of each other, are examined together
   // in the bounding rect of their squares: a face's markers lie a window apart, and labelling
@@ -1274,15 +1374,18 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
           break;
         }
         ++result.candidates;
-        MarkerDetection detection;
-        if (MeasureComponent(grey, rect, component, options_, s, detection)) {
-          measured->second = detection;
-        }
+        MeasureComponent(grey, rect, component, options_, s, measured->second);
       }
-      if (!measured->second) continue;
-      const MarkerDetection& detection = *measured->second;
-      for (const int w : members[c]) {
-        if (Holds(windows[w], detection)) found.push_back({component.key, w, detection});
+      // A detection is named by its region's key and its place among the region's detections.
+      for (size_t d = 0;
+           static_cast<int64_t>(d) < std::min<int64_t>(measured->second.size(), kDetectionsPerKey);
+           ++d) {
+        const MarkerDetection& detection = measured->second[d];
+        for (const int w : members[c]) {
+          if (Holds(windows[w], detection))
+            found.push_back(
+                {component.key * kDetectionsPerKey + static_cast<int64_t>(d), w, detection});
+        }
       }
     }
   }

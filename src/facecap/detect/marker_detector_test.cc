@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <opencv2/imgproc.hpp>
@@ -354,6 +355,60 @@ TEST(MarkerDetector, NoisyBlurredDiscsAreFoundWholeNotAsArcsOfTheirRings) {
   EXPECT_LE(split, markers / 10);
   EXPECT_GE(found_once, markers * 9 / 10);
   EXPECT_LT(rms, 0.35);
+}
+
+// Markers that one region holds (marker_cores.h): pairs in which one disc lies partly behind
+// the other (as near the lips, seen from the side), its rim a seam of skin grey. Unsplit, each
+// pair is one region measured between its markers; split, each marker is found on its core, the
+// fast path still equals the reference, and window mode the full frame.
+TEST(MarkerDetector, MarkersSharingARegionAreMeasuredEachOnItsCore) {
+  constexpr int kShift = 4, kScale = 1 << kShift;  // cv::circle's sub-pixel centres.
+  cv::Mat image(120, 200, CV_8UC1, cv::Scalar(100));
+  std::vector<SyntheticMarker> behind, front;
+  for (const auto& [x, y, radius] : std::vector<std::array<double, 3>>{
+           {40.3, 30.6, 4.5}, {120.7, 40.2, 5.0}, {60.4, 85.5, 4.0}}) {
+    SyntheticMarker back_marker{x, y, radius}, front_marker{x + 1.9 * radius, y + 0.4, radius};
+    const auto centre = [&](const SyntheticMarker& m) {
+      return cv::Point(static_cast<int>(std::lround(m.x_px * kScale)),
+                       static_cast<int>(std::lround(m.y_px * kScale)));
+    };
+    const int r = static_cast<int>(std::lround(radius * kScale));
+    cv::circle(image, centre(back_marker), r, cv::Scalar(200), cv::FILLED, cv::LINE_AA, kShift);
+    cv::circle(image, centre(front_marker), r + kScale, cv::Scalar(120), cv::FILLED, cv::LINE_AA,
+               kShift);
+    cv::circle(image, centre(front_marker), r, cv::Scalar(200), cv::FILLED, cv::LINE_AA, kShift);
+    behind.push_back(back_marker);
+    front.push_back(front_marker);
+  }
+  cv::GaussianBlur(image, image, cv::Size(5, 5), 0.7);
+
+  // The paper's plain threshold (edges of either side): the rings of the two discs fuse.
+  MarkerDetectorOptions options;
+  options.marker_side_edges = false;
+  MarkerDetectorOptions unsplit = options;
+  unsplit.split_min_depth = 0;
+  const std::vector<MarkerDetection> unsplit_detections =
+      MarkerDetector(unsplit).Detect(image).detections;
+  const std::vector<int> unsplit_front = MatchToTruth(front, unsplit_detections, 1.0);
+  EXPECT_EQ(std::count(unsplit_front.begin(), unsplit_front.end(), -1), 3);
+
+  MarkerDetector detector(options);
+  const MarkerDetectionResult result = detector.Detect(image);
+  EXPECT_EQ(result.detections.size(), 6u);
+  const std::vector<int> front_match = MatchToTruth(front, result.detections, 1.0);
+  const std::vector<int> behind_match = MatchToTruth(behind, result.detections, 2.0);
+  for (size_t m = 0; m < front.size(); ++m) {
+    ASSERT_GE(front_match[m], 0) << "pair " << m;
+    ASSERT_GE(behind_match[m], 0) << "pair " << m;
+    const MarkerDetection& d = result.detections[front_match[m]];
+    EXPECT_LT(std::hypot(d.x_px - front[m].x_px, d.y_px - front[m].y_px), 0.3) << "pair " << m;
+  }
+  ExpectSameDetections(ReferenceDetectMarkers(image, detector.options()), result.detections, 1e-9,
+                       "markers sharing a region");
+  std::vector<SearchWindow> windows;
+  for (const SyntheticMarker& marker : front) windows.push_back({marker.x_px, marker.y_px, 12});
+  ExpectSameDetections(result.detections, detector.DetectInWindows(image, windows).detections, 1e-9,
+                       "window mode");
 }
 
 TEST(MarkerDetector, FastPathEqualsReferenceOnNoise) {

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <deque>
+#include <optional>
 
 #include "facecap/detect/faint_detections.h"
+#include "facecap/detect/marker_cores.h"
 #include "facecap/detect/rim_ellipse_fit.h"
 
 namespace facecap {
@@ -184,11 +186,11 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
   }
 
   const int grow = options.centroid_grow_px, ring = options.background_ring_px;
-  std::vector<MarkerDetection> detections;
-  for (size_t r = 0; r < regions.size(); ++r) {
-    const std::vector<Pixel>& region = regions[r];
+  // The measurement of `region`, a part of (or all of) labelled region `r`: nullopt where it
+  // fails a check.
+  const auto measure = [&](const std::vector<Pixel>& region,
+                           size_t r) -> std::optional<MarkerDetection> {
     const int area = static_cast<int>(region.size());
-    if (area < options.min_area_px || area > options.max_area_px || too_large[r]) continue;
     int bx0 = width, by0 = height, bx1 = -1, by1 = -1;
     cv::Mat_<uint8_t> in_region(height, width, uint8_t{0});
     for (const Pixel& p : region) {
@@ -205,7 +207,9 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
         best = std::min(best, std::max(std::abs(p.x - x), std::abs(p.y - y)));
       return best;
     };
-    auto other_edge = [&](int x, int y) { return closed(y, x) == 1 && in_region(y, x) == 0; };
+    auto other_edge = [&](int x, int y) {
+      return closed(y, x) == 1 && label(y, x) != static_cast<int>(r);
+    };
     const int reach = grow + ring;
     std::vector<Pixel> ring_pixels, grown_pixels;
     for (int y = std::max(0, by0 - reach); y <= std::min(height - 1, by1 + reach); ++y) {
@@ -215,7 +219,7 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
           if (!other_edge(x, y)) grown_pixels.push_back({x, y});
           continue;
         }
-        if (d > reach || in_region(y, x) || closed(y, x)) continue;
+        if (d > reach || other_edge(x, y)) continue;
         bool next_to_other = false;
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
@@ -226,7 +230,7 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
         if (!next_to_other) ring_pixels.push_back({x, y});
       }
     }
-    if (ring_pixels.empty()) continue;
+    if (ring_pixels.empty()) return std::nullopt;
     // Least squares over the ring, then again without the pixels beyond 3 robust sigmas of it.
     auto fit_plane = [&](const std::vector<Pixel>& pixels) {
       Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
@@ -275,7 +279,7 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
       w_first += weight * uv;
       w_second += weight * uv * uv.transpose();
     }
-    if (!(w_sum > 0)) continue;
+    if (!(w_sum > 0)) return std::nullopt;
     const Eigen::Vector2d centroid_uv = w_first / w_sum;
     MarkerDetection detection;
     detection.x_px = ox + centroid_uv.x();
@@ -284,7 +288,7 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
     const int py0 = std::max(0, by0 - reach - 1), py1 = std::min(height - 1, by1 + reach + 1);
     if (detection.x_px < px0 || detection.x_px > px1 || detection.y_px < py0 ||
         detection.y_px > py1)
-      continue;
+      return std::nullopt;
     // Bilinear grey at the centroid.
     const int x0 = std::clamp(static_cast<int>(std::floor(detection.x_px)), 0, width - 2);
     const int y0 = std::clamp(static_cast<int>(std::floor(detection.y_px)), 0, height - 2);
@@ -293,17 +297,17 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
                                fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
     detection.contrast = sign * (centre_grey - plane_at(plane, centroid_uv.x(), centroid_uv.y()));
     detection.grey = centre_grey;
-    if (detection.contrast < options.min_contrast) continue;
-    if (IsFaintAndWeak(detection, options)) continue;
+    if (detection.contrast < options.min_contrast) return std::nullopt;
+    if (IsFaintAndWeak(detection, options)) return std::nullopt;
     if (options.polarity == MarkerPolarity::kBright && centre_grey < options.min_centre_grey)
-      continue;
+      return std::nullopt;
     if (options.polarity == MarkerPolarity::kDark && centre_grey > options.max_centre_grey)
-      continue;
+      return std::nullopt;
     const Eigen::Matrix2d covariance = w_second / w_sum - centroid_uv * centroid_uv.transpose();
     const Eigen::Vector2d lambda =
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(covariance).eigenvalues();
     detection.roundness = lambda(1) > 0 ? std::sqrt(std::max(0.0, lambda(0)) / lambda(1)) : 0;
-    if (detection.roundness < options.min_roundness) continue;
+    if (detection.roundness < options.min_roundness) return std::nullopt;
     if (options.rim_fit)
       FitRimEllipseCentre(
           grey,
@@ -312,7 +316,47 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
     detection.area_px = area;
     detection.touches_image_border =
         bx0 <= 1 || by0 <= 1 || bx1 + 1 >= width - 1 || by1 + 1 >= height - 1;
-    detections.push_back(detection);
+    return detection;
+  };
+
+  std::vector<MarkerDetection> detections;
+  MarkerCoresScratch cores_scratch;
+  for (size_t r = 0; r < regions.size(); ++r) {
+    const std::vector<Pixel>& region = regions[r];
+    const int area = static_cast<int>(region.size());
+    if (area < options.min_area_px || area > options.max_area_px || too_large[r]) continue;
+    const std::optional<MarkerDetection> whole = measure(region, r);
+    if (whole &&
+        (options.split_min_depth == 0 || whole->roundness >= options.split_below_roundness)) {
+      detections.push_back(*whole);
+      continue;
+    }
+    if (options.split_min_depth == 0) continue;
+    // A region failing as a whole, or less round than split_below_roundness: each marker core
+    // in it (marker_cores.h), grown by a pixel within the region, measured on its own.
+    std::vector<CorePixel> core_pixels;
+    for (const Pixel& p : region)
+      core_pixels.push_back({p.x, p.y, sign > 0 ? at(p.x, p.y) : 255 - at(p.x, p.y)});
+    const std::vector<std::vector<int>> cores =
+        MarkerCores(core_pixels, options.split_min_depth, cores_scratch);
+    if (cores.size() < 2) {
+      if (whole) detections.push_back(*whole);
+      continue;
+    }
+    const size_t before = detections.size();
+    for (const std::vector<int>& core : cores) {
+      std::vector<Pixel> part;
+      for (const Pixel& p : region) {
+        const bool near_core = std::any_of(core.begin(), core.end(), [&](int i) {
+          return std::abs(core_pixels[i].x - p.x) <= 1 && std::abs(core_pixels[i].y - p.y) <= 1;
+        });
+        if (near_core) part.push_back(p);
+      }
+      if (static_cast<int>(part.size()) < options.min_area_px) continue;
+      if (const std::optional<MarkerDetection> detection = measure(part, r))
+        detections.push_back(*detection);
+    }
+    if (whole && detections.size() == before) detections.push_back(*whole);
   }
   std::sort(detections.begin(), detections.end(), [](const auto& a, const auto& b) {
     return a.y_px != b.y_px ? a.y_px < b.y_px : a.x_px < b.x_px;
