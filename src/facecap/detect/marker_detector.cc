@@ -839,7 +839,7 @@ struct Patch {
 // it fails a check.
 bool MeasureRegion(const cv::Mat& grey, const Patch& patch_mask, const PixelRect& bbox, int area,
                    const MarkerDetectorOptions& options, MarkerDetector::Scratch& s,
-                   MarkerDetection& detection) {
+                   MarkerDetection& detection, double* peak_contrast = nullptr) {
   const int grow = options.centroid_grow_px, ring = options.background_ring_px;
   const PixelRect& patch = patch_mask.rect;
   const int pw = patch.width(), ph = patch.height(), ms = patch_mask.ms;
@@ -985,6 +985,8 @@ bool MeasureRegion(const cv::Mat& grey, const Patch& patch_mask, const PixelRect
   if (detection.x_px < patch.x0 || detection.x_px > patch.x1 - 1 || detection.y_px < patch.y0 ||
       detection.y_px > patch.y1 - 1)
     return false;
+  if (peak_contrast != nullptr)
+    *peak_contrast = plateau - sign * (plane_a + plane_b * cu + plane_c * cv);
 
   const double centre_grey = BilinearGrey(grey, detection.x_px, detection.y_px);
   detection.contrast = sign * (centre_grey - (plane_a + plane_b * cu + plane_c * cv));
@@ -1047,8 +1049,8 @@ int CoreRegion(const std::vector<int>& core, const Patch& patch_mask, MarkerDete
 // Measures one candidate component, appending what it holds to `detections`: itself, as one
 // marker; or, where it fails as a whole or is less round than split_below_roundness, and holds
 // the cores of several markers (marker_cores.h), each core's marker (itself where none of them
-// passes but it did). Reads s.closed over `rect` (which holds the component
-// and its margin) and the component's filled runs.
+// passes but it did). Reads s.closed over `rect` (which holds the component and its margin)
+// and the component's filled runs.
 void MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Component& component,
                       const MarkerDetectorOptions& options, MarkerDetector::Scratch& s,
                       std::vector<MarkerDetection>& detections) {
@@ -1092,14 +1094,22 @@ void MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
 
   MarkerDetection detection;
   std::copy(region, region + size, s.mask_self.begin());
-  const bool whole =
-      MeasureRegion(grey, patch_mask, component.bbox, component.area, options, s, detection);
+  double peak_contrast = 0;
+  const bool whole = MeasureRegion(grey, patch_mask, component.bbox, component.area, options, s,
+                                   detection, &peak_contrast);
   if (whole &&
       (options.split_min_depth == 0 || detection.roundness >= options.split_below_roundness)) {
     detections.push_back(detection);
     return;
   }
-  if (options.split_min_depth == 0) return;
+  // Two cores that each stand 2 x split_min_depth above the region's faintest pixel and pass
+  // the contrast check need a peak this far above the background: below it the split is not
+  // tried (it cost a fifth of the time on the standard take's images, for lit skin).
+  if (options.split_min_depth == 0 ||
+      peak_contrast < options.min_contrast + 2 * options.split_min_depth) {
+    if (whole) detections.push_back(detection);
+    return;
+  }
   s.core_pixels.clear();
   const bool bright = options.polarity == MarkerPolarity::kBright;
   for (int k = component.first_run; k >= 0; k = s.next_run[k]) {

@@ -125,16 +125,18 @@ struct MarkerDetectorOptions {
   // disc, b/a for an ellipse (a disc seen slanted by acos(b/a)). 0.3 keeps discs up to ~72 deg.
   double min_roundness = 0.3;
 
-  // A region that fails the checks as a whole and holds several markers (two whose images
-  // touch, or markers on a lit lip whose edges join them) is measured marker by marker, on
+  // A region that fails the checks as a whole (or is less round than split_below_roundness),
+  // stands at least min_contrast + 2 x this above the skin, and holds several markers (two whose
+  // images touch, or markers on a lit lip whose edges join them) is measured marker by marker, on
   // each one's core (marker_cores.h): a maximum of the grey levels counts as a marker when it
   // stands at least this many grey levels above the saddle where it meets another, well above
-  // the noise on a marker's plateau. Standard take: recall 98.16 -> 98.54% (every marker seen
-  // within 45 deg of face on found), centroid RMS 0.075 -> 0.077 px (the split markers' own
-  // 0.55 px: partly hidden by each other, or beside a lip). 0: no splitting.
+  // the noise on a marker's plateau. Standard take: recall 98.16 -> 98.55% (every marker seen
+  // within 45 deg of face on found), centroid RMS 0.0754 -> 0.0763 px (the split markers' own
+  // some 0.5 px: partly hidden by each other, or beside a lip). 0: no splitting.
   int split_min_depth = 20;
-  // ... and so is a region that passes as a whole with a roundness under this: two markers side
-  // by side measure 0.4-0.5, a single marker that low is seen over 60 deg from face on.
+  // The roundness under which a region that passes as a whole is still split where it holds
+  // several cores: two markers side by side measure 0.4-0.5; a single marker that low is seen
+  // over 60 deg from face on.
   double split_below_roundness = 0.5;
 
   // Window mode with the fixed threshold: where the rects that the windows are examined in cover

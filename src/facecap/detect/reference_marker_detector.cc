@@ -188,8 +188,8 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
   const int grow = options.centroid_grow_px, ring = options.background_ring_px;
   // The measurement of `region`, a part of (or all of) labelled region `r`: nullopt where it
   // fails a check.
-  const auto measure = [&](const std::vector<Pixel>& region,
-                           size_t r) -> std::optional<MarkerDetection> {
+  const auto measure = [&](const std::vector<Pixel>& region, size_t r,
+                           double* peak_contrast) -> std::optional<MarkerDetection> {
     const int area = static_cast<int>(region.size());
     int bx0 = width, by0 = height, bx1 = -1, by1 = -1;
     cv::Mat_<uint8_t> in_region(height, width, uint8_t{0});
@@ -296,6 +296,7 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
     const double centre_grey = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
                                fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
     detection.contrast = sign * (centre_grey - plane_at(plane, centroid_uv.x(), centroid_uv.y()));
+    *peak_contrast = plateau - sign * plane_at(plane, centroid_uv.x(), centroid_uv.y());
     detection.grey = centre_grey;
     if (detection.contrast < options.min_contrast) return std::nullopt;
     if (IsFaintAndWeak(detection, options)) return std::nullopt;
@@ -325,13 +326,18 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
     const std::vector<Pixel>& region = regions[r];
     const int area = static_cast<int>(region.size());
     if (area < options.min_area_px || area > options.max_area_px || too_large[r]) continue;
-    const std::optional<MarkerDetection> whole = measure(region, r);
+    double peak_contrast = 0, core_peak_contrast = 0;
+    const std::optional<MarkerDetection> whole = measure(region, r, &peak_contrast);
     if (whole &&
         (options.split_min_depth == 0 || whole->roundness >= options.split_below_roundness)) {
       detections.push_back(*whole);
       continue;
     }
-    if (options.split_min_depth == 0) continue;
+    if (options.split_min_depth == 0 ||
+        peak_contrast < options.min_contrast + 2 * options.split_min_depth) {
+      if (whole) detections.push_back(*whole);
+      continue;
+    }
     // A region failing as a whole, or less round than split_below_roundness: each marker core
     // in it (marker_cores.h), grown by a pixel within the region, measured on its own.
     std::vector<CorePixel> core_pixels;
@@ -353,7 +359,7 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
         if (near_core) part.push_back(p);
       }
       if (static_cast<int>(part.size()) < options.min_area_px) continue;
-      if (const std::optional<MarkerDetection> detection = measure(part, r))
+      if (const std::optional<MarkerDetection> detection = measure(part, r, &core_peak_contrast))
         detections.push_back(*detection);
     }
     if (whole && detections.size() == before) detections.push_back(*whole);
