@@ -1,6 +1,7 @@
 #include "facecap/recon/reconstruction.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 
 #include "facecap/util/error.h"
@@ -81,6 +82,52 @@ void Reconstructor::EvaluateTuple(std::span<const int> members, ReconstructionCo
   candidates_by_size_[candidate.size].push_back(candidate);
 }
 
+void Reconstructor::AcceptCandidates(int size, FrameReconstruction* frame) {
+  std::vector<Candidate>& candidates = candidates_by_size_[size];
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
+  for (const Candidate& candidate : candidates) {
+    const std::span<const int> members =
+        std::span<const int>(candidate_members_).subspan(candidate.first_member, candidate.size);
+    bool taken = false;
+    for (const int node : members) {
+      if (point_of_node_[node] < 0) continue;
+      taken = true;
+      // A cheaper tuple of the same size took this detection: the cost decided.
+      if (size_of_node_[node] == size) decided_by_cost_[point_of_node_[node]] = 1;
+    }
+    if (taken) continue;
+    const int point_index = static_cast<int>(frame->points.size());
+    frame->points.push_back({candidate.position_in_rig, candidate.cost,
+                             static_cast<int>(frame->views.size()), candidate.size});
+    decided_by_cost_.push_back(0);
+    for (const int node : members) {
+      frame->views.push_back(search_.View(node));
+      point_of_node_[node] = point_index;
+      size_of_node_[node] = size;
+    }
+    frame->counts.retried_without_worst_view += candidate.retried;
+  }
+}
+
+void Reconstructor::EvaluateNearTriples(ReconstructionCounts* counts) {
+  for (int a = 0; a < search_.node_count(); ++a) {
+    if (point_of_node_[a] >= 0) continue;
+    const std::span<const int> partners = search_.Partners(a);
+    for (size_t i = 0; i < partners.size(); ++i) {
+      for (size_t j = i + 1; j < partners.size(); ++j) {
+        const int b = partners[i], c = partners[j];
+        if (search_.View(b).camera == search_.View(c).camera || search_.AreConsistent(b, c) ||
+            point_of_node_[b] >= 0 || point_of_node_[c] >= 0)
+          continue;
+        std::array<int, 3> members = {a, b, c};
+        std::sort(members.begin(), members.end());
+        EvaluateTuple(members, counts);
+      }
+    }
+  }
+}
+
 void Reconstructor::Reconstruct(std::span<const std::vector<Eigen::Vector2d>> pixels_per_camera,
                                 FrameReconstruction* frame) {
   search_.SetDetections(pixels_per_camera);
@@ -118,30 +165,12 @@ void Reconstructor::Reconstruct(std::span<const std::vector<Eigen::Vector2d>> pi
         EvaluateTuple(members, &counts);
       }
     }
-    std::vector<Candidate>& candidates = candidates_by_size_[size];
-    std::sort(candidates.begin(), candidates.end(),
-              [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
-    for (const Candidate& candidate : candidates) {
-      const std::span<const int> members =
-          std::span<const int>(candidate_members_).subspan(candidate.first_member, candidate.size);
-      bool taken = false;
-      for (const int node : members) {
-        if (point_of_node_[node] < 0) continue;
-        taken = true;
-        // A cheaper tuple of the same size took this detection: the cost decided.
-        if (size_of_node_[node] == size) decided_by_cost_[point_of_node_[node]] = 1;
-      }
-      if (taken) continue;
-      const int point_index = static_cast<int>(frame->points.size());
-      frame->points.push_back({candidate.position_in_rig, candidate.cost,
-                               static_cast<int>(frame->views.size()), candidate.size});
-      decided_by_cost_.push_back(0);
-      for (const int node : members) {
-        frame->views.push_back(search_.View(node));
-        point_of_node_[node] = point_index;
-        size_of_node_[node] = size;
-      }
-      counts.retried_without_worst_view += candidate.retried;
+    AcceptCandidates(size, frame);
+    // The triples failing one pairwise test, among the detections the consistent tuples left.
+    if (size == 3) {
+      candidates_by_size_[size].clear();
+      EvaluateNearTriples(&counts);
+      AcceptCandidates(size, frame);
     }
   }
 

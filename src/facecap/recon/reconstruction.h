@@ -14,7 +14,12 @@
 //     pair. Two views alone cannot tell apart two markers on one epipolar line: when both
 //     pairings reproject within the noise, the cheaper may be the wrong one;
 //  4. detections in no accepted tuple are dropped (single-view detections among them).
-// A tuple whose retry left out one view competes with the tuples of its new size.
+// A tuple whose retry left out one view competes with the tuples of its new size. After the
+// triples, a detection still free with two free partners that fail the pairwise test with each
+// other is triangulated with both too: where two markers' images merge in one camera, the merged
+// blob lies off both along its partner's epipolar line, the pair it makes reprojects exactly at the
+// wrong depth, and only the third view tells; the triple either fits within
+// max_reprojection_px, or its retry without the worst view gives the pair that fits.
 
 #include <Eigen/Core>
 #include <span>
@@ -87,6 +92,11 @@ class Reconstructor {
   const ReconstructionOptions& options() const { return options_; }
 
  private:
+  // Triples of a free detection and two free partners that are not consistent with each other:
+  // the triangulation of all three, retried without its worst view, tells which partner fits.
+  void EvaluateNearTriples(ReconstructionCounts* counts);
+  // Accepts the candidates of `size` in increasing cost, each detection at most once.
+  void AcceptCandidates(int size, FrameReconstruction* frame);
   struct Candidate {
     double cost = 0;
     Eigen::Vector3d position_in_rig;

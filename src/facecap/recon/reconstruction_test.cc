@@ -223,6 +223,51 @@ TEST(Reconstruction, SpuriousBlobInOneViewIsRejectedByTheRetryWithoutTheWorstVie
   EXPECT_EQ(frame.counts.dropped_detections, 1);
 }
 
+// Two markers whose images merge in camera 2 (one partly behind the other) give there one blob
+// off the marker's image along camera 0's epipolar line: consistent with camera 0's detection,
+// not with camera 1's. The pair it makes with camera 0 reprojects exactly, at the wrong depth;
+// the triple of all three views, triangulated although one pairwise test failed, fits within
+// the reprojection limit and wins as the larger tuple.
+TEST(Reconstruction, TripleFailingOnePairwiseTestIsTriangulatedAndBeatsTheWrongPair) {
+  const Rig rig = MakePaperRig();
+  const Eigen::Vector3d marker = StandardRigTargetInRig(rig) + Eigen::Vector3d(-15, 10, 5);
+  Pixels pixels = Project(rig, {marker});
+  const ReconstructionOptions options;
+  const EpipolarSegment segment_of_0 = EpipolarSegmentOfPixel(rig, 0, pixels[0][0], 2, {});
+  const EpipolarSegment segment_of_1 = EpipolarSegmentOfPixel(rig, 1, pixels[1][0], 2, {});
+  const Eigen::Vector2d along = (segment_of_0.end - segment_of_0.start).normalized();
+  std::optional<Eigen::Vector2d> blob;
+  for (double shift = 0.5; shift < 4 && !blob; shift += 0.05) {
+    const Eigen::Vector2d candidate = pixels[2][0] + shift * along;
+    if (DistanceToSegmentPx(segment_of_1, rig.cameras[2], candidate) <
+        1.2 * options.correspondence.epipolar_tolerance_px)
+      continue;
+    std::vector<TriangulationView> views;
+    for (int camera = 0; camera < 2; ++camera)
+      views.push_back(MakeTriangulationView(rig.cameras[camera], pixels[camera][0]));
+    views.push_back(MakeTriangulationView(rig.cameras[2], candidate));
+    if (Triangulate(views, options.triangulation).ok() &&
+        Triangulate(views, options.triangulation).dropped_view < 0)
+      blob = candidate;
+  }
+  ASSERT_TRUE(blob.has_value());
+  ASSERT_LT(DistanceToSegmentPx(segment_of_0, rig.cameras[2], *blob), 0.01);
+  pixels[2][0] = *blob;
+  const Eigen::Vector3d wrong_pair =
+      Triangulate(
+          std::vector<TriangulationView>{MakeTriangulationView(rig.cameras[0], pixels[0][0]),
+                                         MakeTriangulationView(rig.cameras[2], *blob)},
+          options.triangulation)
+          .point_in_rig;
+
+  Reconstructor reconstructor(rig, options);
+  const FrameReconstruction frame = reconstructor.Reconstruct(pixels);
+  ASSERT_EQ(frame.points.size(), 1u);
+  EXPECT_EQ(ViewSet(frame, frame.points[0]),
+            (std::set<std::pair<int, int>>{{0, 0}, {1, 0}, {2, 0}}));
+  EXPECT_LT((frame.points[0].position_in_rig - marker).norm(), 0.5 * (wrong_pair - marker).norm());
+}
+
 TEST(Reconstruction, DetectionsThatAgreeOnlyOutsideTheDepthRangeAreRejected) {
   const Rig rig = MakePaperRig();
   const Eigen::Vector3d target = StandardRigTargetInRig(rig);
@@ -298,7 +343,10 @@ TEST(Reconstruction, WithNoiseMatchesTriangulatingTheTrueCorrespondences) {
     // (within the noise) cannot be told apart, and the cheaper pairing may be wrong. Where a
     // third camera sees the marker, correspondences are right but for 0.1%.
     std::printf("  wrong points with >= 3 views: %d\n", wrong_with_three_views);
-    EXPECT_GE(found, 0.97 * markers);
+    // Found: 5934, 5883 and 5818 of 6000 at 0.1, 0.2 and 0.3 px (5820 at 0.3 px before triples
+    // failing one pairwise test were triangulated too: one of those took a detection of a
+    // marker that two cameras see).
+    EXPECT_GE(found, 0.965 * markers);
     EXPECT_LE(wrong, 0.025 * markers);
     EXPECT_LE(wrong_with_three_views, 0.001 * markers);
     EXPECT_LE(ours_rms, 1.05 * truth_rms);
