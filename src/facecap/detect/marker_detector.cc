@@ -1125,16 +1125,16 @@ void MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
     if (whole) detections.push_back(detection);
     return;
   }
-  const MarkerDetection whole_detection = detection;
   const size_t before = detections.size();
   for (const std::vector<int>& core : cores) {
     PixelRect bbox;
     const int area = CoreRegion(core, patch_mask, s, &bbox);
+    MarkerDetection core_detection;
     if (area >= options.min_area_px &&
-        MeasureRegion(grey, patch_mask, bbox, area, options, s, detection))
-      detections.push_back(detection);
+        MeasureRegion(grey, patch_mask, bbox, area, options, s, core_detection))
+      detections.push_back(core_detection);
   }
-  if (whole && detections.size() == before) detections.push_back(whole_detection);
+  if (whole && detections.size() == before) detections.push_back(detection);
 }
 
 const cv::Mat& GreyOf(const cv::Mat& image, MarkerDetector::Scratch& s,
@@ -1273,7 +1273,8 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
     MarkerDetection detection;
   };
   std::vector<Found> found;
-  constexpr int64_t kDetectionsPerKey = 64;
+  // A region holds at most max_area_px detections (one per pixel, at the very most).
+  const int64_t detections_per_key = options_.max_area_px + 1;
   s.measured_regions.clear();
   // Windows whose squares overlap, or come within kGrowStep of each other, are examined together
   // in the bounding rect of their squares: a face's markers lie a window apart, and labelling
@@ -1387,14 +1388,11 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
         MeasureComponent(grey, rect, component, options_, s, measured->second);
       }
       // A detection is named by its region's key and its place among the region's detections.
-      for (size_t d = 0;
-           static_cast<int64_t>(d) < std::min<int64_t>(measured->second.size(), kDetectionsPerKey);
-           ++d) {
+      for (size_t d = 0; d < measured->second.size(); ++d) {
         const MarkerDetection& detection = measured->second[d];
+        const int64_t key = component.key * detections_per_key + static_cast<int64_t>(d);
         for (const int w : members[c]) {
-          if (Holds(windows[w], detection))
-            found.push_back(
-                {component.key * kDetectionsPerKey + static_cast<int64_t>(d), w, detection});
+          if (Holds(windows[w], detection)) found.push_back({key, w, detection});
         }
       }
     }

@@ -296,7 +296,8 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
     const double centre_grey = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
                                fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
     detection.contrast = sign * (centre_grey - plane_at(plane, centroid_uv.x(), centroid_uv.y()));
-    *peak_contrast = plateau - sign * plane_at(plane, centroid_uv.x(), centroid_uv.y());
+    if (peak_contrast != nullptr)
+      *peak_contrast = plateau - sign * plane_at(plane, centroid_uv.x(), centroid_uv.y());
     detection.grey = centre_grey;
     if (detection.contrast < options.min_contrast) return std::nullopt;
     if (IsFaintAndWeak(detection, options)) return std::nullopt;
@@ -326,7 +327,7 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
     const std::vector<Pixel>& region = regions[r];
     const int area = static_cast<int>(region.size());
     if (area < options.min_area_px || area > options.max_area_px || too_large[r]) continue;
-    double peak_contrast = 0, core_peak_contrast = 0;
+    double peak_contrast = 0;
     const std::optional<MarkerDetection> whole = measure(region, r, &peak_contrast);
     if (whole &&
         (options.split_min_depth == 0 || whole->roundness >= options.split_below_roundness)) {
@@ -359,7 +360,7 @@ std::vector<MarkerDetection> ReferenceDetectMarkers(const cv::Mat& grey,
         if (near_core) part.push_back(p);
       }
       if (static_cast<int>(part.size()) < options.min_area_px) continue;
-      if (const std::optional<MarkerDetection> detection = measure(part, r, &core_peak_contrast))
+      if (const std::optional<MarkerDetection> detection = measure(part, r, nullptr))
         detections.push_back(*detection);
     }
     if (whole && detections.size() == before) detections.push_back(*whole);
