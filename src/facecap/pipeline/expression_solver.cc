@@ -116,6 +116,31 @@ std::vector<int> MarkersFarFromTheFit(const ExpressionFrame& frame,
   return far;
 }
 
+std::vector<int> ExpressionSolver::UncheckedMarkersOffTheFit(
+    const ExpressionFrame& frame, std::span<const Eigen::Vector3d> displacement_in_face,
+    std::span<const char> unchecked, double residual_mm) const {
+  const int markers = marker_count();
+  if (static_cast<int>(displacement_in_face.size()) != markers ||
+      static_cast<int>(unchecked.size()) != markers) {
+    throw BadInput("muscle solve: unchecked markers",
+                   "expected " + std::to_string(markers) + " markers, got " +
+                       std::to_string(displacement_in_face.size()) + " displacements and " +
+                       std::to_string(unchecked.size()) + " flags");
+  }
+  std::vector<int> off;
+  if (!frame.solve.ok() || frame.weighed == nullptr) return off;
+  const auto residual = [&](int m) {
+    return (frame.fitted_displacement_mm.segment<3>(3 * m) - displacement_in_face[m]).norm();
+  };
+  for (int m = 0; m < markers; ++m) {
+    if (frame.weighed->marker_seen[m] && residual(m) > options_.outlier_residual_mm) return off;
+  }
+  for (int m = 0; m < markers; ++m) {
+    if (unchecked[m] && !lid_marker_[m] && residual(m) > residual_mm) off.push_back(m);
+  }
+  return off;
+}
+
 ExpressionFrame ExpressionSolver::Solve(std::span<const Eigen::Vector3d> displacement_in_face,
                                         std::span<const bool> marker_seen,
                                         const std::array<std::optional<double>, 2>& eye_ratios,

@@ -95,6 +95,18 @@ class ExpressionSolver {
                         const std::array<std::optional<double>, 2>& eye_ratios,
                         const ExpressionFrame* previous = nullptr) const;
 
+  // The markers flagged in `unchecked` (lids aside) that the fit of `frame` misses by more than
+  // `residual_mm`, given the displacements it was fitted to, where that fit explains every marker
+  // it was made for within outlier_residual_mm. A marker measured by a point of two views is
+  // unchecked: no reprojection shows an error along their epipolar line (a marker partly hidden,
+  // or merged with a neighbour, in one image), and the face the other markers fit places it
+  // within a few tenths of a millimetre. Where the fit misses a marker it was made for, the face
+  // may lie beyond the model (a mouth opened wider than its basis holds), and none is flagged.
+  std::vector<int> UncheckedMarkersOffTheFit(const ExpressionFrame& frame,
+                                             std::span<const Eigen::Vector3d> displacement_in_face,
+                                             std::span<const char> unchecked,
+                                             double residual_mm) const;
+
   // Eyelid closure (0 open .. 1 closed) whose lid distance ratio is `ratio`, on the model's curve.
   double EyelidClosure(int eye, double ratio) const;
 

@@ -217,6 +217,47 @@ TEST_F(ExpressionSolverTest, LeavesOutAMarkerTheFaceCannotExplain) {
   EXPECT_GT((pulled.solve.contractions - truth.head(n)).cwiseAbs().maxCoeff(), 0.05);
 }
 
+// A marker of a two-view point 2 mm off the face the others fit is flagged, as given; a lid
+// (not fitted) never is; where the face is beyond the model (more markers off than the fit may
+// leave out, so that it misses one it was made for), none is.
+TEST_F(ExpressionSolverTest, FlagsAnUncheckedMarkerOffAFaithfulFit) {
+  Eigen::VectorXd truth = NamedExpression(model_->muscles, "happiness");
+  truth[EyelidLeftIndex(model_->muscles)] = 0.0;
+  truth[EyelidRightIndex(model_->muscles)] = 0.0;
+  std::vector<Eigen::Vector3d> displacements = SequentialDisplacements(truth);
+  const int markers = static_cast<int>(displacements.size());
+  const int misplaced = *model_->layout.Find("mouth_lower_right");
+  const int lid = *model_->layout.Find("eye_left_lower_lid");
+  displacements[misplaced] += Eigen::Vector3d(0.0, 1.2, 1.6);  // 2 mm.
+  displacements[lid] += Eigen::Vector3d(0.0, 3.0, 0.0);
+  std::unique_ptr<bool[]> seen(new bool[markers]);
+  for (int m = 0; m < markers; ++m) seen[m] = m != misplaced;  // A weak pair: not fitted.
+  std::vector<char> unchecked(markers, 0);
+  unchecked[misplaced] = 1;
+  unchecked[lid] = 1;
+  const ExpressionSolver solver(*model_);
+  const ExpressionFrame fit = solver.Solve(displacements, {seen.get(), size_t(markers)}, {});
+  ASSERT_TRUE(fit.solve.ok());
+  EXPECT_TRUE(fit.outlier_markers.empty());
+  EXPECT_EQ(solver.UncheckedMarkersOffTheFit(fit, displacements, unchecked, 1.5),
+            std::vector<int>{misplaced});
+  EXPECT_TRUE(solver.UncheckedMarkersOffTheFit(fit, displacements, unchecked, 2.1).empty());
+  std::vector<char> none(markers, 0);
+  EXPECT_TRUE(solver.UncheckedMarkersOffTheFit(fit, displacements, none, 1.5).empty());
+
+  // Five fitted markers 3 mm off: more than max_outlier_markers (3), so the fit of them all
+  // stands and misses them; the misplaced marker is not flagged on its word.
+  std::vector<Eigen::Vector3d> beyond = displacements;
+  for (const char* name : {"mouth_upper_left", "mouth_upper_right", "mouth_lower_left",
+                           "mouth_corner_left", "mouth_corner_right"}) {
+    beyond[*model_->layout.Find(name)] += Eigen::Vector3d(0.0, 3.0, 0.0);
+  }
+  const ExpressionFrame wide = solver.Solve(beyond, {seen.get(), size_t(markers)}, {});
+  ASSERT_TRUE(wide.solve.ok());
+  EXPECT_TRUE(wide.outlier_markers.empty());
+  EXPECT_TRUE(solver.UncheckedMarkersOffTheFit(wide, beyond, unchecked, 1.5).empty());
+}
+
 // The eyelid closure read from the lid ratio inverts the sequential deformation.
 TEST_F(ExpressionSolverTest, EyelidClosureInvertsTheLidRatio) {
   const ExpressionSolver solver(*model_);

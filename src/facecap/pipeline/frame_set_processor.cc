@@ -41,6 +41,9 @@ void PipelineOptions::Check() const {
   if (!(release_residual_mm > 0)) {
     throw BadInput("pipeline options: release_residual_mm", "must be > 0");
   }
+  if (!(release_two_view_residual_mm >= 0)) {
+    throw BadInput("pipeline options: release_two_view_residual_mm", "must be >= 0 (0: off)");
+  }
   if (!(max_fitted_standard_error >= 0)) {
     throw BadInput("pipeline options: max_fitted_standard_error", "must be >= 0");
   }
@@ -243,6 +246,19 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
       for (const int m :
            MarkersFarFromTheFit(result.expression, displacements, options_.release_residual_mm)) {
         result.tracked.markers[m] = TrackedMarker{};
+      }
+      if (options_.release_two_view_residual_mm > 0) {
+        std::vector<char> two_view(markers, 0);
+        for (int m = 0; m < markers; ++m) {
+          const int point = result.tracked.markers[m].point;
+          two_view[m] = result.tracked.markers[m].valid() && point >= 0 &&
+                        reconstruction_.ViewsOf(reconstruction_.points[point]).size() == 2;
+        }
+        for (const int m :
+             solver_.UncheckedMarkersOffTheFit(result.expression, displacements, two_view,
+                                               options_.release_two_view_residual_mm)) {
+          result.tracked.markers[m] = TrackedMarker{};
+        }
       }
       AcquireAtTheFittedFace(result.expression, &result.tracked);
     }

@@ -79,6 +79,15 @@ struct PipelineOptions {
   // 0, 0, 0 (a mouth corner that followed the fold's point for 40 frames) for at most 10 samples
   // more reported missing per take; on the standard take 5 samples.
   double release_residual_mm = 4.0;
+  // A marker measured by a point of two views that a fitted face explaining every other marker
+  // misses by more than this (mm) is reported missing and sought afresh
+  // (ExpressionSolver::UncheckedMarkersOffTheFit): one of its two detections is off along their
+  // epipolar line. On the standard take the 8 labels 1.5-3.9 mm from truth, each such a point,
+  // went to 2 (1.55 and 1.59 mm off), 6 samples fewer reported, marker RMS 0.159 -> 0.138 mm;
+  // stress seeds 1-5 labels 97.6-97.7% -> 98.1-98.4%, no identity swaps, returns within 3
+  // frames 477 -> 482 of 615. The same as fitted_face_radius_mm, so that acquisition at the
+  // fitted face does not take the point back. 0: off.
+  double release_two_view_residual_mm = 1.5;
   // A marker the frame left missing takes the point alone within fitted_face_radius_mm of its
   // place on the fitted face, where the seen markers place it (its standard error at most
   // fitted_face_max_standard_error, mm per mm of marker noise) and the point is no other
