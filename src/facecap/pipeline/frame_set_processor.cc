@@ -159,12 +159,21 @@ void FrameSetProcessor::AcquireAtTheFittedFace(const ExpressionFrame& expression
   for (size_t m = 0; m < point_of_marker.size(); ++m) {
     const int p = point_of_marker[m];
     if (p < 0) continue;
+    const Eigen::Vector3d in_face = face_from_rig * points_in_rig_[p];
+    const Eigen::Vector3d displacement_in_face = in_face - tracker_.neutral_in_face()[m];
+    // A point of two views no nearer the fitted face than release_two_view_residual_mm would be
+    // released again (Process).
+    if (options_.release_two_view_residual_mm > 0 &&
+        reconstruction_.ViewsOf(reconstruction_.points[p]).size() == 2 &&
+        (displacement_in_face - expression.fitted_displacement_mm.segment<3>(3 * m)).norm() >
+            options_.release_two_view_residual_mm) {
+      continue;
+    }
     TrackedMarker& marker = tracked->markers[m];
     marker.state = TrackedMarkerState::kRecovered;
     marker.point = p;
     marker.position_in_rig = points_in_rig_[p];
-    const Eigen::Vector3d in_face = face_from_rig * marker.position_in_rig;
-    marker.displacement_in_face = in_face - tracker_.neutral_in_face()[m];
+    marker.displacement_in_face = displacement_in_face;
     ++tracked->acquired_at_fitted_face;
     // The point is the marker's now, not a spurious point for the next frame to expect.
     std::erase_if(distractors, [&](const Eigen::Vector3d& distractor) {

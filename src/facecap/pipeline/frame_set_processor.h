@@ -82,12 +82,14 @@ struct PipelineOptions {
   // A marker measured by a point of two views that a fitted face explaining every other marker
   // misses by more than this (mm) is reported missing and sought afresh
   // (ExpressionSolver::UncheckedMarkersOffTheFit): one of its two detections is off along their
-  // epipolar line. On the standard take the 8 labels 1.5-3.9 mm from truth, each such a point,
-  // went to 2 (1.55 and 1.59 mm off), 6 samples fewer reported, marker RMS 0.159 -> 0.138 mm;
-  // stress seeds 1-5 labels 97.6-97.7% -> 98.1-98.4%, no identity swaps, returns within 3
-  // frames 477 -> 482 of 615. The same as fitted_face_radius_mm, so that acquisition at the
-  // fitted face does not take the point back. 0: off.
-  double release_two_view_residual_mm = 1.5;
+  // epipolar line. Nor does acquisition at the fitted face take such a point farther off. The
+  // fitted face itself lies up to ~0.4 mm off the mouth's markers, so that a point reported
+  // within 1 mm of it is within 1.5 mm of the marker (a right label). On the standard take, the
+  // 8 labels 1.5-3.9 mm off truth (each such a point) -> 0, 24 samples of 10714 fewer reported,
+  // marker RMS 0.159 -> 0.128 mm; at 1.5 mm, 2 left (1.55, 1.59 mm off). Stress seeds 1-5:
+  // labels 97.6-97.7% -> 98.2-98.4%, no identity swaps, returns within 3 frames 477 -> 472 of
+  // 615. 0: off.
+  double release_two_view_residual_mm = 1.0;
   // A marker the frame left missing takes the point alone within fitted_face_radius_mm of its
   // place on the fitted face, where the seen markers place it (its standard error at most
   // fitted_face_max_standard_error, mm per mm of marker noise) and the point is no other
