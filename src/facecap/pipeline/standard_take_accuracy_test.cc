@@ -1,7 +1,7 @@
 // The figures of issues 8 and 9 on the whole standard take (facecap simulate --preset standard:
 // 300 frame-sets, seed 1), through the facecap program as a user runs it: facecap track, then
-// facecap evaluate against truth/. A minute on two cores: labelled slow, so that it is not run
-// again under the sanitizers.
+// facecap evaluate against truth/. Half a minute on two cores: labelled slow, so that it is not
+// run again under the sanitizers.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
