@@ -32,6 +32,13 @@ class ExpressionSolverTest : public ::testing::Test {
     if (neutral != nullptr) *neutral = at_rest;
     return displacements;
   }
+  // The happiness expression with the lids open: the muscles alone, the lid markers at rest.
+  static Eigen::VectorXd HappinessWithLidsOpen() {
+    Eigen::VectorXd contractions = NamedExpression(model_->muscles, "happiness");
+    contractions[EyelidLeftIndex(model_->muscles)] = 0.0;
+    contractions[EyelidRightIndex(model_->muscles)] = 0.0;
+    return contractions;
+  }
   static FaceModel* model_;
 };
 
@@ -187,9 +194,7 @@ TEST_F(ExpressionSolverTest, StartsFromTheLastFramesFit) {
 // One marker 4 mm off (a misplaced point): the fit leaves it out and gives the contractions
 // back; kept in (no outlier limit), it pulls them off.
 TEST_F(ExpressionSolverTest, LeavesOutAMarkerTheFaceCannotExplain) {
-  Eigen::VectorXd truth = NamedExpression(model_->muscles, "happiness");
-  truth[EyelidLeftIndex(model_->muscles)] = 0.0;
-  truth[EyelidRightIndex(model_->muscles)] = 0.0;
+  const Eigen::VectorXd truth = HappinessWithLidsOpen();
   std::vector<Eigen::Vector3d> displacements = SequentialDisplacements(truth);
   const int markers = static_cast<int>(displacements.size());
   const int misplaced = *model_->layout.Find("nasolabial_lower_right");
@@ -221,9 +226,7 @@ TEST_F(ExpressionSolverTest, LeavesOutAMarkerTheFaceCannotExplain) {
 // (not fitted) never is; where the face is beyond the model (more markers off than the fit may
 // leave out, so that it misses one it was made for), none is.
 TEST_F(ExpressionSolverTest, FlagsAnUncheckedMarkerOffAFaithfulFit) {
-  Eigen::VectorXd truth = NamedExpression(model_->muscles, "happiness");
-  truth[EyelidLeftIndex(model_->muscles)] = 0.0;
-  truth[EyelidRightIndex(model_->muscles)] = 0.0;
+  const Eigen::VectorXd truth = HappinessWithLidsOpen();
   std::vector<Eigen::Vector3d> displacements = SequentialDisplacements(truth);
   const int markers = static_cast<int>(displacements.size());
   const int misplaced = *model_->layout.Find("mouth_lower_right");

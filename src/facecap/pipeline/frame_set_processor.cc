@@ -163,8 +163,7 @@ void FrameSetProcessor::AcquireAtTheFittedFace(const ExpressionFrame& expression
     const Eigen::Vector3d displacement_in_face = in_face - tracker_.neutral_in_face()[m];
     // A point of two views no nearer the fitted face than release_two_view_residual_mm would be
     // released again (Process).
-    if (options_.release_two_view_residual_mm > 0 &&
-        reconstruction_.ViewsOf(reconstruction_.points[p]).size() == 2 &&
+    if (options_.release_two_view_residual_mm > 0 && reconstruction_.points[p].view_count == 2 &&
         (displacement_in_face - expression.fitted_displacement_mm.segment<3>(3 * m)).norm() >
             options_.release_two_view_residual_mm) {
       continue;
@@ -261,7 +260,7 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
         for (int m = 0; m < markers; ++m) {
           const int point = result.tracked.markers[m].point;
           two_view[m] = result.tracked.markers[m].valid() && point >= 0 &&
-                        reconstruction_.ViewsOf(reconstruction_.points[point]).size() == 2;
+                        reconstruction_.points[point].view_count == 2;
         }
         for (const int m :
              solver_.UncheckedMarkersOffTheFit(result.expression, displacements, two_view,
