@@ -2,7 +2,8 @@
 
 // The bilinear grey level of an 8-bit, one-channel image at a sub-pixel position (pixel centres
 // at integers), clamped to the image: the detector's grey at a centroid (paper 3.2's grey-level
-// check) and the rim fit's samples along its rays.
+// check) and the rim fit's at the centroid it starts from (its samples along the rays are read
+// in a batch, rim_ellipse_fit.cc).
 
 #include <algorithm>
 #include <cstdint>
@@ -18,18 +19,6 @@ inline double BilinearGrey(const cv::Mat& grey, double x, double y) {
   const double fx = cx - x0, fy = cy - y0;
   const double top = (1 - fx) * grey.at<uint8_t>(y0, x0) + fx * grey.at<uint8_t>(y0, x1);
   const double bottom = (1 - fx) * grey.at<uint8_t>(y1, x0) + fx * grey.at<uint8_t>(y1, x1);
-  return (1 - fy) * top + fy * bottom;
-}
-
-// The same for a position known to lie in [0, cols - 1) x [0, rows - 1), without the clamps: the
-// rim fit's samples, whose rays are checked to lie inside first. Equal to BilinearGrey there.
-inline double BilinearGreyInside(const cv::Mat& grey, double x, double y) {
-  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  const double fx = x - x0, fy = y - y0;
-  const uint8_t* row0 = grey.ptr<uint8_t>(y0) + x0;
-  const uint8_t* row1 = row0 + grey.step[0];
-  const double top = (1 - fx) * row0[0] + fx * row0[1];
-  const double bottom = (1 - fx) * row1[0] + fx * row1[1];
   return (1 - fy) * top + fy * bottom;
 }
 

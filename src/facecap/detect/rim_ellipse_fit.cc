@@ -53,6 +53,41 @@ bool Inside(const cv::Mat& grey, double x, double y) {
   return x >= 0 && y >= 0 && x <= grey.cols - 1.001 && y <= grey.rows - 1.001;
 }
 
+// BilinearGrey (bilinear_grey.h) at n positions that lie in [0, cols - 1) x [0, rows - 1),
+// without its clamps: the positions' pixels and weights in one pass, the four pixels of each in
+// another (a byte gather, which no vector unit has), the interpolation in a third, so that the
+// compiler keeps the first and the third in vector registers. The same arithmetic per position
+// as BilinearGrey: the same values (the fit's 0.17 us a marker less). Also compiled for AVX2, as
+// marker_detector.cc's row passes are.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void BilinearGreysInside(const cv::Mat& grey, const double* xs, const double* ys, int n,
+                         double* greys) {
+  constexpr int kMax = kRimRays * (kRimSamples + 1);
+  std::array<int, kMax> column, row;
+  std::array<double, kMax> fx, fy, p00, p01, p10, p11;
+  for (int i = 0; i < n; ++i) {
+    column[i] = static_cast<int>(xs[i]);
+    row[i] = static_cast<int>(ys[i]);
+    fx[i] = xs[i] - column[i];
+    fy[i] = ys[i] - row[i];
+  }
+  const size_t step = grey.step[0];
+  for (int i = 0; i < n; ++i) {
+    const uint8_t* row0 = grey.ptr<uint8_t>(row[i]) + column[i];
+    p00[i] = row0[0];
+    p01[i] = row0[1];
+    p10[i] = row0[step];
+    p11[i] = row0[step + 1];
+  }
+  for (int i = 0; i < n; ++i) {
+    const double top = (1 - fx[i]) * p00[i] + fx[i] * p01[i];
+    const double bottom = (1 - fx[i]) * p10[i] + fx[i] * p11[i];
+    greys[i] = (1 - fy[i]) * top + fy[i] * bottom;
+  }
+}
+
 using Conic = Eigen::Matrix<double, 5, 1>;
 
 // The conic A x^2 + B x y + C y^2 + D x + E y = 1 through `points` by least squares (the
@@ -123,12 +158,10 @@ bool FitRimEllipseCentre(const cv::Mat& grey, const CentroidMoments& start, Mark
   const double sign = polarity == MarkerPolarity::kBright ? 1.0 : -1.0;
 
   // Per ray: the crossing of the level halfway from the grey at the centroid to the skin's. The
-  // rays' samples are read first, all of them, and the crossings found after: the crossing's
-  // place varies from ray to ray, and the branches that find it would otherwise stall the reads
-  // of the next ray (a fifth of the fit's time).
+  // rays' sample positions are laid out first, all of them, and read in one batch
+  // (BilinearGreysInside), the crossings found after: the reads then run in vector registers,
+  // and the branches that find a crossing do not stall the reads of the next ray.
   static const RayDirections directions;
-  // Every sample lies on a ray checked to be inside the image.
-  const auto grey_at = [&](double x, double y) { return sign * BilinearGreyInside(grey, x, y); };
   const double inner = sign * BilinearGrey(grey, start.x_px, start.y_px);
   struct Ray {
     double dx = 0, dy = 0, t_begin = 0;
@@ -136,6 +169,9 @@ bool FitRimEllipseCentre(const cv::Mat& grey, const CentroidMoments& start, Mark
     double skin = 0;  // The grey kOutsideRimPx beyond the predicted rim.
   };
   std::array<Ray, kRimRays> rays;
+  // Per ray, its kRimSamples samples and then the skin beyond them.
+  constexpr int kReadsPerRay = kRimSamples + 1;
+  std::array<double, kRimRays * kReadsPerRay> xs, ys, reads;
   int ray_count = 0;
   for (int k = 0; k < kRimRays; ++k) {
     Ray& ray = rays[ray_count];
@@ -148,12 +184,23 @@ bool FitRimEllipseCentre(const cv::Mat& grey, const CentroidMoments& start, Mark
     if (!Inside(grey, start.x_px + ray.t_begin * dx, start.y_px + ray.t_begin * dy) ||
         !Inside(grey, start.x_px + t_out * dx, start.y_px + t_out * dy))
       continue;
+    double* x = xs.data() + ray_count * kReadsPerRay;
+    double* y = ys.data() + ray_count * kReadsPerRay;
     for (int i = 0; i < kRimSamples; ++i) {
       const double t = ray.t_begin + i * kSampleStepPx;
-      ray.samples[i] = grey_at(start.x_px + t * dx, start.y_px + t * dy);
+      x[i] = start.x_px + t * dx;
+      y[i] = start.y_px + t * dy;
     }
-    ray.skin = grey_at(start.x_px + t_out * dx, start.y_px + t_out * dy);
+    x[kRimSamples] = start.x_px + t_out * dx;
+    y[kRimSamples] = start.y_px + t_out * dy;
     ++ray_count;
+  }
+  // Every sample lies on a ray checked to be inside the image.
+  BilinearGreysInside(grey, xs.data(), ys.data(), ray_count * kReadsPerRay, reads.data());
+  for (int r = 0; r < ray_count; ++r) {
+    const double* read = reads.data() + r * kReadsPerRay;
+    for (int i = 0; i < kRimSamples; ++i) rays[r].samples[i] = sign * read[i];
+    rays[r].skin = sign * read[kRimSamples];
   }
   // The crossing of the level halfway from `inner` to `skin` along a ray, or -1.
   const auto crossing = [&](const Ray& ray, double skin) {
@@ -169,14 +216,21 @@ bool FitRimEllipseCentre(const cv::Mat& grey, const CentroidMoments& start, Mark
   // The skin's grey kSkinBeyondRimPx beyond each ray's first crossing (NaN: none), then the
   // crossing again from it.
   std::array<double, kRimRays> skin_beyond;
+  std::array<int, kRimRays> beyond_ray;
+  int beyond_count = 0;
   for (int r = 0; r < ray_count; ++r) {
     const Ray& ray = rays[r];
+    skin_beyond[r] = std::numeric_limits<double>::quiet_NaN();
     const double first = crossing(ray, ray.skin);
     const double x = start.x_px + (first + kSkinBeyondRimPx) * ray.dx;
     const double y = start.y_px + (first + kSkinBeyondRimPx) * ray.dy;
-    skin_beyond[r] =
-        first >= 0 && Inside(grey, x, y) ? grey_at(x, y) : std::numeric_limits<double>::quiet_NaN();
+    if (first < 0 || !Inside(grey, x, y)) continue;
+    xs[beyond_count] = x;
+    ys[beyond_count] = y;
+    beyond_ray[beyond_count++] = r;
   }
+  BilinearGreysInside(grey, xs.data(), ys.data(), beyond_count, reads.data());
+  for (int b = 0; b < beyond_count; ++b) skin_beyond[beyond_ray[b]] = sign * reads[b];
   std::array<RimPoint, kRimRays> points;
   int point_count = 0;
   for (int r = 0; r < ray_count; ++r) {

@@ -30,7 +30,8 @@ bool FitRimEllipseCentre(const cv::Mat& grey, const CentroidMoments& start, Mark
                          double* x_px, double* y_px);
 
 // 20 rays: 16 gave a centroid RMS of 0.0673 px on the standard take's first 100 frames, 20 and
-// 24 gave 0.0663. About 2.2 us a marker.
+// 24 gave 0.0663. About 1.2 us a marker (bench/detect_bench.cc: the full frame with and without
+// the fit).
 inline constexpr int kRimRays = 20;
 inline constexpr int kMinRimPoints = 8;
 inline constexpr double kMaxRimShiftPx = 1.0;
