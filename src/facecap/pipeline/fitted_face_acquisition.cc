@@ -4,12 +4,14 @@
 
 namespace facecap {
 
-std::vector<int> PointsAtTheFittedFace(const TrackedFrame& tracked,
-                                       std::span<const Eigen::Vector3d> neutral_in_face,
-                                       const Eigen::VectorXd& fitted_displacement_mm,
-                                       std::span<const double> standard_error_per_mm,
-                                       std::span<const Eigen::Vector3d> points_in_rig,
-                                       double max_standard_error, double radius_mm) {
+namespace {
+
+// Every marker's place on the fitted face, in the rig frame; throws for inputs of different
+// marker counts.
+std::vector<Eigen::Vector3d> FittedPlacesInRig(const TrackedFrame& tracked,
+                                               std::span<const Eigen::Vector3d> neutral_in_face,
+                                               const Eigen::VectorXd& fitted_displacement_mm,
+                                               std::span<const double> standard_error_per_mm) {
   const int markers = static_cast<int>(tracked.markers.size());
   if (static_cast<int>(neutral_in_face.size()) != markers ||
       fitted_displacement_mm.size() != 3 * markers ||
@@ -20,30 +22,47 @@ std::vector<int> PointsAtTheFittedFace(const TrackedFrame& tracked,
                        std::to_string(fitted_displacement_mm.size()) + " fitted coordinates and " +
                        std::to_string(standard_error_per_mm.size()) + " standard errors");
   }
-  std::vector<int> taken_point(markers, -1);
-  if (!tracked.labelled || tracked.discarded || !(radius_mm > 0)) return taken_point;
   std::vector<Eigen::Vector3d> fitted_in_rig(markers);
   for (int m = 0; m < markers; ++m) {
     fitted_in_rig[m] =
         tracked.rig_from_face *
         Eigen::Vector3d(neutral_in_face[m] + fitted_displacement_mm.segment<3>(3 * m));
   }
+  return fitted_in_rig;
+}
+
+// Whether `p` lies within radius_mm of a marker other than m: its fitted place, or where it was
+// tracked.
+bool NearAnother(const TrackedFrame& tracked, std::span<const Eigen::Vector3d> fitted_in_rig, int m,
+                 const Eigen::Vector3d& p, double radius_mm) {
+  const double radius2 = radius_mm * radius_mm;
+  for (int other = 0; other < static_cast<int>(fitted_in_rig.size()); ++other) {
+    if (other == m) continue;
+    if ((fitted_in_rig[other] - p).squaredNorm() <= radius2) return true;
+    const TrackedMarker& marker = tracked.markers[other];
+    if (marker.valid() && (marker.position_in_rig - p).squaredNorm() <= radius2) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<int> PointsAtTheFittedFace(const TrackedFrame& tracked,
+                                       std::span<const Eigen::Vector3d> neutral_in_face,
+                                       const Eigen::VectorXd& fitted_displacement_mm,
+                                       std::span<const double> standard_error_per_mm,
+                                       std::span<const Eigen::Vector3d> points_in_rig,
+                                       double max_standard_error, double radius_mm) {
+  const std::vector<Eigen::Vector3d> fitted_in_rig =
+      FittedPlacesInRig(tracked, neutral_in_face, fitted_displacement_mm, standard_error_per_mm);
+  const int markers = static_cast<int>(tracked.markers.size());
+  std::vector<int> taken_point(markers, -1);
+  if (!tracked.labelled || tracked.discarded || !(radius_mm > 0)) return taken_point;
   std::vector<char> claimed(points_in_rig.size(), 0);
   for (const TrackedMarker& marker : tracked.markers) {
     if (marker.point >= 0) claimed[marker.point] = 1;
   }
   const double radius2 = radius_mm * radius_mm;
-  // Whether point p is within radius_mm of a marker other than m: its fitted place, or where it
-  // was tracked.
-  const auto near_another = [&](int m, const Eigen::Vector3d& p) {
-    for (int other = 0; other < markers; ++other) {
-      if (other == m) continue;
-      if ((fitted_in_rig[other] - p).squaredNorm() <= radius2) return true;
-      const TrackedMarker& marker = tracked.markers[other];
-      if (marker.valid() && (marker.position_in_rig - p).squaredNorm() <= radius2) return true;
-    }
-    return false;
-  };
   for (int m = 0; m < markers; ++m) {
     if (tracked.markers[m].valid() || !(standard_error_per_mm[m] <= max_standard_error)) continue;
     int found = -1, count = 0;
@@ -52,11 +71,41 @@ std::vector<int> PointsAtTheFittedFace(const TrackedFrame& tracked,
       ++count;
       found = static_cast<int>(p);
     }
-    if (count == 1 && !claimed[found] && !near_another(m, points_in_rig[found])) {
+    if (count == 1 && !claimed[found] &&
+        !NearAnother(tracked, fitted_in_rig, m, points_in_rig[found], radius_mm)) {
       taken_point[m] = found;
     }
   }
   return taken_point;
+}
+
+std::vector<std::optional<Eigen::Vector3d>> RayPointsAtTheFittedFace(
+    const TrackedFrame& tracked, std::span<const Eigen::Vector3d> neutral_in_face,
+    const Eigen::VectorXd& fitted_displacement_mm, std::span<const double> standard_error_per_mm,
+    std::span<const SingleViewRay> rays, double max_standard_error, double radius_mm) {
+  const std::vector<Eigen::Vector3d> fitted_in_rig =
+      FittedPlacesInRig(tracked, neutral_in_face, fitted_displacement_mm, standard_error_per_mm);
+  const int markers = static_cast<int>(tracked.markers.size());
+  std::vector<std::optional<Eigen::Vector3d>> placed(markers);
+  if (!tracked.labelled || tracked.discarded || !(radius_mm > 0)) return placed;
+  const double radius2 = radius_mm * radius_mm;
+  for (int m = 0; m < markers; ++m) {
+    if (tracked.markers[m].valid() || !(standard_error_per_mm[m] <= max_standard_error)) continue;
+    int count = 0;
+    Eigen::Vector3d nearest_on_ray;
+    for (const SingleViewRay& ray : rays) {
+      const double along = (fitted_in_rig[m] - ray.origin_in_rig).dot(ray.direction_in_rig);
+      if (along <= 0) continue;
+      const Eigen::Vector3d on_ray = ray.origin_in_rig + along * ray.direction_in_rig;
+      if ((on_ray - fitted_in_rig[m]).squaredNorm() > radius2) continue;
+      ++count;
+      nearest_on_ray = on_ray;
+    }
+    if (count == 1 && !NearAnother(tracked, fitted_in_rig, m, nearest_on_ray, radius_mm)) {
+      placed[m] = nearest_on_ray;
+    }
+  }
+  return placed;
 }
 
 }  // namespace facecap

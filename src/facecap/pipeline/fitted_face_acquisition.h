@@ -19,8 +19,14 @@
 // markers re-acquired within 3 frames 51 -> 52 of 58 on the standard take and 466 -> 470 of 615
 // on stress seeds 1-5, no swap; labels within 1.5 mm 99.89% on the standard take as before,
 // 97.32-97.55% on the stress seeds against 97.34-97.56% (a few more samples, some a view off).
+// A marker with no point at all, seen face on by one camera and too steeply by the others for
+// the detector, is placed on that camera's ray at the fitted face's depth instead
+// (RayPointsAtTheFittedFace; the pipeline does so only where the fit and the pose are good,
+// PipelineOptions::fitted_face_ray_radius_mm): on the standard take 56 of 58 returns re-acquired
+// within 3 frames against 52, on stress seeds 1-5 515 of 615 against 472.
 
 #include <Eigen/Core>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -41,5 +47,18 @@ std::vector<int> PointsAtTheFittedFace(const TrackedFrame& tracked,
                                        std::span<const double> standard_error_per_mm,
                                        std::span<const Eigen::Vector3d> points_in_rig,
                                        double max_standard_error, double radius_mm);
+
+// Per marker of `tracked`: where a marker it left missing, and that no point was taken for, is
+// placed on a single camera's view of it, or nullopt. A marker the second camera misses at a
+// steep angle (its disc a thin, faint ellipse there) has no point, while the camera that sees it
+// face on has a detection no point used: its ray (`rays`) fixes the marker across the ray, and
+// the fitted face its depth along it. A missing marker m the seen markers place (as for
+// PointsAtTheFittedFace) is placed at the point of a ray nearest to its fitted place, when that
+// ray is the only one passing within radius_mm of it (in front of the camera), and that point
+// lies within radius_mm of no other marker's fitted place or tracked position.
+std::vector<std::optional<Eigen::Vector3d>> RayPointsAtTheFittedFace(
+    const TrackedFrame& tracked, std::span<const Eigen::Vector3d> neutral_in_face,
+    const Eigen::VectorXd& fitted_displacement_mm, std::span<const double> standard_error_per_mm,
+    std::span<const SingleViewRay> rays, double max_standard_error, double radius_mm);
 
 }  // namespace facecap

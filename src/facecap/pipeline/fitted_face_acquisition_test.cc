@@ -37,6 +37,16 @@ struct Scene {
     return PointsAtTheFittedFace(tracked, neutral_in_face, fitted, standard_error, points_in_rig,
                                  10.0, 1.5);
   }
+  std::vector<std::optional<Eigen::Vector3d>> PlaceOnRays() const {
+    return RayPointsAtTheFittedFace(tracked, neutral_in_face, fitted, standard_error, rays, 10.0,
+                                    0.8);
+  }
+  // A camera 600 mm from the face looking at `target` (rig frame).
+  SingleViewRay RayThrough(const Eigen::Vector3d& target) const {
+    const Eigen::Vector3d camera_in_rig(-150, 40, 100);
+    return {camera_in_rig, (target - camera_in_rig).normalized()};
+  }
+  std::vector<SingleViewRay> rays;
 };
 
 TEST(PointsAtTheFittedFace, AMissingMarkerTakesThePointAloneAtItsFittedPlace) {
@@ -81,10 +91,64 @@ TEST(PointsAtTheFittedFace, NothingIsTakenInAFrameThatWasNotLabelled) {
   EXPECT_EQ(scene.Acquire()[1], -1);
 }
 
+TEST(RayPointsAtTheFittedFace, AMissingMarkerIsPlacedOnTheRayAlonePassingByItsFittedPlace) {
+  Scene scene;
+  // Marker 1 seen by one camera 0.5 mm across its ray from its fitted place: placed where the
+  // ray passes nearest to that place, 0.5 mm from it.
+  const Eigen::Vector3d truth_1 = scene.FittedInRig(1) + Eigen::Vector3d(0.3, 0.4, 0.0);
+  scene.rays.push_back(scene.RayThrough(truth_1));
+  // Marker 2: two rays pass by (which is its own cannot be told).
+  scene.rays.push_back(scene.RayThrough(scene.FittedInRig(2) + Eigen::Vector3d(0.3, 0, 0)));
+  scene.rays.push_back(scene.RayThrough(scene.FittedInRig(2) + Eigen::Vector3d(0, -0.4, 0)));
+  // Marker 3: a ray through its place, but the seen markers do not place it.
+  scene.rays.push_back(scene.RayThrough(scene.FittedInRig(3)));
+  scene.standard_error[3] = 50.0;
+  // Marker 4: a ray 1 mm from its place, beyond the radius.
+  scene.rays.push_back(scene.RayThrough(scene.FittedInRig(4) + Eigen::Vector3d(0, 1.0, 0)));
+  // Marker 5: a ray through its place from behind the camera.
+  const Eigen::Vector3d behind = scene.FittedInRig(5) + Eigen::Vector3d(0, 0, 800);
+  scene.rays.push_back({behind, (behind - scene.FittedInRig(5)).normalized()});
+  // Marker 0 is tracked: a ray through its place is not its.
+  scene.rays.push_back(scene.RayThrough(scene.FittedInRig(0)));
+
+  const std::vector<std::optional<Eigen::Vector3d>> placed = scene.PlaceOnRays();
+  ASSERT_EQ(placed.size(), 6u);
+  ASSERT_TRUE(placed[1].has_value());
+  const SingleViewRay& ray = scene.rays[0];
+  const Eigen::Vector3d from_camera = *placed[1] - ray.origin_in_rig;
+  EXPECT_LT((from_camera - from_camera.dot(ray.direction_in_rig) * ray.direction_in_rig).norm(),
+            1e-9);  // On the ray,
+  EXPECT_NEAR(ray.direction_in_rig.dot(scene.FittedInRig(1) - *placed[1]), 0.0, 1e-9);  // nearest.
+  EXPECT_LT((*placed[1] - scene.FittedInRig(1)).norm(), 0.5 + 1e-9);
+  for (const int m : {0, 2, 3, 4, 5}) EXPECT_FALSE(placed[m].has_value()) << "marker " << m;
+}
+
+TEST(RayPointsAtTheFittedFace, NotWhereTheRayPassesByAnotherMarker) {
+  Scene scene;
+  // Marker 1's ray also passes by marker 0's tracked position.
+  scene.tracked.markers[0].position_in_rig = scene.FittedInRig(1) + Eigen::Vector3d(0.5, 0, 0);
+  scene.rays.push_back(scene.RayThrough(scene.FittedInRig(1)));
+  // Markers 2 and 3 fitted 0.5 mm apart, one ray between them.
+  scene.fitted.segment<3>(9) = Eigen::Vector3d(-19.5, 0, 1);
+  scene.rays.push_back(scene.RayThrough(scene.FittedInRig(2)));
+  EXPECT_EQ(scene.PlaceOnRays(), std::vector<std::optional<Eigen::Vector3d>>(6));
+  // Not in a frame that was not labelled, nor with the radius 0.
+  Scene other;
+  other.rays.push_back(other.RayThrough(other.FittedInRig(1)));
+  EXPECT_TRUE(other.PlaceOnRays()[1].has_value());
+  other.tracked.discarded = true;
+  EXPECT_FALSE(other.PlaceOnRays()[1].has_value());
+  other.tracked.discarded = false;
+  EXPECT_FALSE(RayPointsAtTheFittedFace(other.tracked, other.neutral_in_face, other.fitted,
+                                        other.standard_error, other.rays, 10.0, 0.0)[1]
+                   .has_value());
+}
+
 TEST(PointsAtTheFittedFace, MismatchedSizesAreBadInput) {
   Scene scene;
   scene.standard_error.pop_back();
   EXPECT_THROW(scene.Acquire(), Error);
+  EXPECT_THROW(scene.PlaceOnRays(), Error);
 }
 
 }  // namespace

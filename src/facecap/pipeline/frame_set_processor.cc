@@ -35,6 +35,14 @@ void PipelineOptions::Check() const {
   if (!(fitted_face_radius_mm >= 0) || !std::isfinite(fitted_face_radius_mm)) {
     throw BadInput("pipeline options: fitted_face_radius_mm", "must be finite and >= 0 (0: off)");
   }
+  if (!(fitted_face_ray_radius_mm >= 0) || !std::isfinite(fitted_face_ray_radius_mm)) {
+    throw BadInput("pipeline options: fitted_face_ray_radius_mm",
+                   "must be finite and >= 0 (0: off)");
+  }
+  if (!(fitted_face_ray_max_fit_rms_mm >= 0) || !(fitted_face_ray_max_pose_rms_mm >= 0)) {
+    throw BadInput("pipeline options: fitted_face_ray_max_fit_rms_mm",
+                   "and fitted_face_ray_max_pose_rms_mm must be >= 0");
+  }
   if (!(fitted_face_max_standard_error >= 0)) {
     throw BadInput("pipeline options: fitted_face_max_standard_error", "must be >= 0");
   }
@@ -178,6 +186,25 @@ void FrameSetProcessor::AcquireAtTheFittedFace(const ExpressionFrame& expression
     std::erase_if(distractors, [&](const Eigen::Vector3d& distractor) {
       return (distractor - in_face).squaredNorm() < 1e-12;
     });
+  }
+  // On a ray, the marker's depth is the fitted face's: only where the fit explains the seen
+  // markers and the rigid markers the pose (the fitted place inherits the pose's error).
+  if (!(expression.solve.residual_rms_mm <= options_.fitted_face_ray_max_fit_rms_mm &&
+        tracked->pose_rms_mm <= options_.fitted_face_ray_max_pose_rms_mm)) {
+    return;
+  }
+  const std::vector<std::optional<Eigen::Vector3d>> on_ray = RayPointsAtTheFittedFace(
+      *tracked, tracker_.neutral_in_face(), expression.fitted_displacement_mm,
+      expression.weighed->marker_standard_error_per_mm, single_view_rays_,
+      options_.fitted_face_max_standard_error, options_.fitted_face_ray_radius_mm);
+  for (size_t m = 0; m < on_ray.size(); ++m) {
+    if (!on_ray[m]) continue;
+    TrackedMarker& marker = tracked->markers[m];
+    marker.state = TrackedMarkerState::kRecovered;
+    marker.point = -1;
+    marker.position_in_rig = *on_ray[m];
+    marker.displacement_in_face = face_from_rig * *on_ray[m] - tracker_.neutral_in_face()[m];
+    ++tracked->acquired_at_fitted_face;
   }
 }
 

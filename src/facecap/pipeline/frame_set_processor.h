@@ -98,6 +98,23 @@ struct PipelineOptions {
   // stress seed 1, 1.5 mm none.
   double fitted_face_radius_mm = 1.5;
   double fitted_face_max_standard_error = 10.0;
+  // A marker still missing then, and placed by the seen markers as above, is placed on the ray
+  // of a detection no point used that alone passes within fitted_face_ray_radius_mm of its
+  // place on the fitted face, at the ray's point nearest to it (RayPointsAtTheFittedFace),
+  // flagged recovered; only in a frame whose fit misses the seen markers by at most
+  // fitted_face_ray_max_fit_rms_mm (RMS) and whose pose misses the rigid markers by at most
+  // fitted_face_ray_max_pose_rms_mm, since the depth along the ray is the fitted face's.
+  // Without those two limits and at 1.5 mm, the placements on the standard take were 0.05 mm
+  // from the truth (median; 1.04 at most, 1174 marker-frames), on stress seeds 1 and 2 0.17 mm,
+  // but 30 and 39 of some 1180 beyond 1.5 mm, in frames whose fit missed the seen markers by
+  // 1.7 mm (median) against 0.25 (0.52 at the 90th percentile) where the placement was right,
+  // or whose pose was off. With them: markers re-acquired within 3 frames of their return 52 ->
+  // 56 of 58 on the standard take (labelled samples 10,690 -> 11,950, all within 1.5 mm), 472 ->
+  // 515 of 615 on stress seeds 1-5 (labels within 1.5 mm 98.2-98.4% -> 98.4-98.6%), no identity
+  // swap. 0: off.
+  double fitted_face_ray_radius_mm = 0.8;
+  double fitted_face_ray_max_fit_rms_mm = 0.6;
+  double fitted_face_ray_max_pose_rms_mm = 0.3;
   // Examine windows around the tracker's predictions when it has them (NOTES.md 7); false:
   // the whole images every frame (the baseline of the benchmark).
   bool window_mode = true;
