@@ -233,6 +233,8 @@ struct MarkerDetector::Scratch {
 
   // Bit masks over a measured region's patch (MeasureComponent).
   std::vector<RingPixel> ring_pixels;
+  // One row of a patch: its pixels' offsets, grey levels and centroid weights (MeasureRegion).
+  std::vector<double> weight_u, weight_grey, weights;
   std::vector<double> residuals, ring_residuals;
   std::vector<int> bins;
   std::vector<uint64_t> mask_region, mask_self, mask_other, mask_grown, mask_outer, mask_near_other,
@@ -834,6 +836,23 @@ struct Patch {
   size_t size() const { return static_cast<size_t>(ms) * rect.height(); }
 };
 
+// The centroid's weight of each of n pixels of a row (MeasureRegion): its coverage by the disc,
+// (grey - background) / (plateau - background) in the marker's direction, minus floor_share and
+// clipped to [0, cap]; 0 where the step from the background to the plateau is under
+// kMinCoverageStep. A loop of its own, without branches, so that the compiler computes four
+// weights at a time (the division is most of the centroid's time); compiled like
+// SobelMagnitudeRow.
+FACECAP_ALSO_FOR_AVX2 void CoverageWeights(const double* u, const double* grey, int n, double sign,
+                                           double row_plane, double plane_b, double plateau,
+                                           double floor_share, double cap, double* weights) {
+  for (int k = 0; k < n; ++k) {
+    const double background = sign * (row_plane + plane_b * u[k]);
+    const double step = plateau - background;
+    const double weight = std::clamp((sign * grey[k] - background) / step - floor_share, 0.0, cap);
+    weights[k] = step < kMinCoverageStep ? 0.0 : weight;
+  }
+}
+
 // Sub-pixel measurement of one region (see MarkerDetectorOptions) whose pixels are set in
 // s.mask_self over `patch`, s.mask_other holding the closed edges of everything else; false when
 // it fails a check.
@@ -953,23 +972,26 @@ bool MeasureRegion(const cv::Mat& grey, const Patch& patch_mask, const PixelRect
     const size_t row = static_cast<size_t>(j) * ms;
     const double v = patch.y0 + j - oy;
     const double row_plane = plane_a + plane_c * v;
-    // The row's sums first, then its share of the moments in v: fewer products per pixel.
-    double row_w = 0, row_wu = 0, row_wuu = 0;
+    // The row's pixels, their weights in one vectorised pass (CoverageWeights), then the row's
+    // sums, and its share of the moments in v: fewer products per pixel.
+    int count = 0;
     for (int q = 0; q < ms - 1; ++q) {
       uint64_t bits = grown[row + q] & ~other[row + q];
       while (bits != 0) {
         const int i = q * 64 + std::countr_zero(bits);
         bits &= bits - 1;
-        const double u = patch.x0 + i - ox;
-        const double background = sign * (row_plane + plane_b * u);
-        const double step = plateau - background;
-        if (step < kMinCoverageStep) continue;
-        const double weight =
-            std::clamp((sign * pixels[i] - background) / step - floor_share, 0.0, cap);
-        row_w += weight;
-        row_wu += weight * u;
-        row_wuu += weight * u * u;
+        s.weight_u[count] = patch.x0 + i - ox;
+        s.weight_grey[count++] = pixels[i];
       }
+    }
+    CoverageWeights(s.weight_u.data(), s.weight_grey.data(), count, sign, row_plane, plane_b,
+                    plateau, floor_share, cap, s.weights.data());
+    double row_w = 0, row_wu = 0, row_wuu = 0;
+    for (int k = 0; k < count; ++k) {
+      const double weight = s.weights[k], u = s.weight_u[k];
+      row_w += weight;
+      row_wu += weight * u;
+      row_wuu += weight * u * u;
     }
     w_sum += row_w;
     wu += row_wu;
@@ -1069,6 +1091,9 @@ void MeasureComponent(const cv::Mat& grey, const PixelRect& rect, const Componen
                                       &s.mask_outer, &s.mask_near_other, &s.mask_tmp})
     mask->resize(size);
   EnsureRowBuffers(s, pw);
+  if (static_cast<int>(s.weights.size()) < pw) {
+    for (std::vector<double>* row : {&s.weight_u, &s.weight_grey, &s.weights}) row->resize(pw);
+  }
   uint64_t* region = s.mask_region.data();
   uint64_t* other = s.mask_other.data();
   std::fill(region, region + size, 0);
