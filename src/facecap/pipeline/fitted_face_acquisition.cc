@@ -89,21 +89,42 @@ std::vector<std::optional<Eigen::Vector3d>> RayPointsAtTheFittedFace(
   std::vector<std::optional<Eigen::Vector3d>> placed(markers);
   if (!tracked.labelled || tracked.discarded || !(radius_mm > 0)) return placed;
   const double radius2 = radius_mm * radius_mm;
+  // A ray that a tracked marker lies on (a lid the tracker placed on one) is that marker's.
+  const auto distance_to = [](const SingleViewRay& ray, const Eigen::Vector3d& p) {
+    const Eigen::Vector3d from_origin = p - ray.origin_in_rig;
+    return (from_origin - from_origin.dot(ray.direction_in_rig) * ray.direction_in_rig).norm();
+  };
+  std::vector<int> claims(rays.size(), 0);
+  for (size_t r = 0; r < rays.size(); ++r) {
+    for (const TrackedMarker& marker : tracked.markers) {
+      if (marker.valid() && distance_to(rays[r], marker.position_in_rig) < 1e-6) claims[r] = 2;
+    }
+  }
+  std::vector<int> ray_of_marker(markers, -1);
   for (int m = 0; m < markers; ++m) {
     if (tracked.markers[m].valid() || !(standard_error_per_mm[m] <= max_standard_error)) continue;
-    int count = 0;
+    int count = 0, found = -1;
     Eigen::Vector3d nearest_on_ray;
-    for (const SingleViewRay& ray : rays) {
+    for (size_t r = 0; r < rays.size(); ++r) {
+      const SingleViewRay& ray = rays[r];
       const double along = (fitted_in_rig[m] - ray.origin_in_rig).dot(ray.direction_in_rig);
       if (along <= 0) continue;
       const Eigen::Vector3d on_ray = ray.origin_in_rig + along * ray.direction_in_rig;
       if ((on_ray - fitted_in_rig[m]).squaredNorm() > radius2) continue;
       ++count;
+      found = static_cast<int>(r);
       nearest_on_ray = on_ray;
     }
     if (count == 1 && !NearAnother(tracked, fitted_in_rig, m, nearest_on_ray, radius_mm)) {
       placed[m] = nearest_on_ray;
+      ray_of_marker[m] = found;
+      ++claims[found];
     }
+  }
+  // One detection shows one marker: a ray two markers would be placed on (one behind the other
+  // along the camera's line of sight) is neither's.
+  for (int m = 0; m < markers; ++m) {
+    if (ray_of_marker[m] >= 0 && claims[ray_of_marker[m]] > 1) placed[m].reset();
   }
   return placed;
 }

@@ -54,8 +54,9 @@ std::vector<int> PointsAtTheFittedFace(const TrackedFrame& tracked,
 // face on has a detection no point used: its ray (`rays`) fixes the marker across the ray, and
 // the fitted face its depth along it. A missing marker m the seen markers place (as for
 // PointsAtTheFittedFace) is placed at the point of a ray nearest to its fitted place, when that
-// ray is the only one passing within radius_mm of it (in front of the camera), and that point
-// lies within radius_mm of no other marker's fitted place or tracked position.
+// ray is the only one passing within radius_mm of it (in front of the camera), that point lies
+// within radius_mm of no other marker's fitted place or tracked position, and no other marker
+// lies on that ray (a tracked one, or one it would place there too).
 std::vector<std::optional<Eigen::Vector3d>> RayPointsAtTheFittedFace(
     const TrackedFrame& tracked, std::span<const Eigen::Vector3d> neutral_in_face,
     const Eigen::VectorXd& fitted_displacement_mm, std::span<const double> standard_error_per_mm,

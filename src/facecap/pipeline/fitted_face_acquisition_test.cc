@@ -132,6 +132,22 @@ TEST(RayPointsAtTheFittedFace, NotWhereTheRayPassesByAnotherMarker) {
   scene.fitted.segment<3>(9) = Eigen::Vector3d(-19.5, 0, 1);
   scene.rays.push_back(scene.RayThrough(scene.FittedInRig(2)));
   EXPECT_EQ(scene.PlaceOnRays(), std::vector<std::optional<Eigen::Vector3d>>(6));
+  // Marker 4 lies on marker 5's line of sight, 20 mm nearer the camera: one ray passes through
+  // both, and one detection shows one marker; nor is a ray a tracked marker lies on another's.
+  Scene aligned;
+  const Eigen::Vector3d camera_in_rig = aligned.FittedInRig(5) - 500.0 * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d sight = (aligned.FittedInRig(5) - camera_in_rig).normalized();
+  aligned.fitted.segment<3>(12) = aligned.tracked.rig_from_face.Inverse().rotation *
+                                  (aligned.FittedInRig(5) - 20.0 * sight -
+                                   aligned.tracked.rig_from_face * aligned.neutral_in_face[4]);
+  aligned.rays.push_back({camera_in_rig, sight});
+  EXPECT_LT((aligned.FittedInRig(4) - (aligned.FittedInRig(5) - 20.0 * sight)).norm(), 1e-9);
+  EXPECT_EQ(aligned.PlaceOnRays(), std::vector<std::optional<Eigen::Vector3d>>(6));
+  aligned.tracked.markers[4].state = TrackedMarkerState::kRecovered;
+  aligned.tracked.markers[4].position_in_rig = aligned.FittedInRig(4);
+  EXPECT_EQ(aligned.PlaceOnRays(), std::vector<std::optional<Eigen::Vector3d>>(6));
+  aligned.tracked.markers[4].position_in_rig = aligned.FittedInRig(4) + Eigen::Vector3d(3, 0, 0);
+  EXPECT_TRUE(aligned.PlaceOnRays()[5].has_value());  // Marker 4 off the ray: 5 takes it.
   // Not in a frame that was not labelled, nor with the radius 0.
   Scene other;
   other.rays.push_back(other.RayThrough(other.FittedInRig(1)));
