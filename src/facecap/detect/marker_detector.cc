@@ -839,9 +839,8 @@ struct Patch {
 // The centroid's weight of each of n pixels of a row (MeasureRegion): its coverage by the disc,
 // (grey - background) / (plateau - background) in the marker's direction, minus floor_share and
 // clipped to [0, cap]; 0 where the step from the background to the plateau is under
-// kMinCoverageStep. A loop of its own, without branches, so that the compiler computes four
-// weights at a time (the division is most of the centroid's time); compiled like
-// SobelMagnitudeRow.
+// kMinCoverageStep. A loop of its own, without branches, so that the compiler computes several
+// weights (and their divisions) at a time; compiled like SobelMagnitudeRow.
 FACECAP_ALSO_FOR_AVX2 void CoverageWeights(const double* u, const double* grey, int n, double sign,
                                            double row_plane, double plane_b, double plateau,
                                            double floor_share, double cap, double* weights) {
