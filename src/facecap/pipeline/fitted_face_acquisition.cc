@@ -45,6 +45,13 @@ bool NearAnother(const TrackedFrame& tracked, std::span<const Eigen::Vector3d> f
   return false;
 }
 
+// The point of `ray` nearest to `p`, where it lies in front of the ray's origin.
+std::optional<Eigen::Vector3d> NearestInFront(const SingleViewRay& ray, const Eigen::Vector3d& p) {
+  const double along = (p - ray.origin_in_rig).dot(ray.direction_in_rig);
+  if (along <= 0) return std::nullopt;
+  return Eigen::Vector3d(ray.origin_in_rig + along * ray.direction_in_rig);
+}
+
 }  // namespace
 
 std::vector<int> PointsAtTheFittedFace(const TrackedFrame& tracked,
@@ -89,42 +96,40 @@ std::vector<std::optional<Eigen::Vector3d>> RayPointsAtTheFittedFace(
   std::vector<std::optional<Eigen::Vector3d>> placed(markers);
   if (!tracked.labelled || tracked.discarded || !(radius_mm > 0)) return placed;
   const double radius2 = radius_mm * radius_mm;
-  // A ray that a tracked marker lies on (a lid the tracker placed on one) is that marker's.
-  const auto distance_to = [](const SingleViewRay& ray, const Eigen::Vector3d& p) {
-    const Eigen::Vector3d from_origin = p - ray.origin_in_rig;
-    return (from_origin - from_origin.dot(ray.direction_in_rig) * ray.direction_in_rig).norm();
-  };
-  std::vector<int> claims(rays.size(), 0);
-  for (size_t r = 0; r < rays.size(); ++r) {
-    for (const TrackedMarker& marker : tracked.markers) {
-      if (marker.valid() && distance_to(rays[r], marker.position_in_rig) < 1e-6) claims[r] = 2;
-    }
-  }
   std::vector<int> ray_of_marker(markers, -1);
   for (int m = 0; m < markers; ++m) {
     if (tracked.markers[m].valid() || !(standard_error_per_mm[m] <= max_standard_error)) continue;
     int count = 0, found = -1;
     Eigen::Vector3d nearest_on_ray;
     for (size_t r = 0; r < rays.size(); ++r) {
-      const SingleViewRay& ray = rays[r];
-      const double along = (fitted_in_rig[m] - ray.origin_in_rig).dot(ray.direction_in_rig);
-      if (along <= 0) continue;
-      const Eigen::Vector3d on_ray = ray.origin_in_rig + along * ray.direction_in_rig;
-      if ((on_ray - fitted_in_rig[m]).squaredNorm() > radius2) continue;
+      const std::optional<Eigen::Vector3d> on_ray = NearestInFront(rays[r], fitted_in_rig[m]);
+      if (!on_ray || (*on_ray - fitted_in_rig[m]).squaredNorm() > radius2) continue;
       ++count;
       found = static_cast<int>(r);
-      nearest_on_ray = on_ray;
+      nearest_on_ray = *on_ray;
     }
     if (count == 1 && !NearAnother(tracked, fitted_in_rig, m, nearest_on_ray, radius_mm)) {
       placed[m] = nearest_on_ray;
       ray_of_marker[m] = found;
-      ++claims[found];
     }
   }
-  // One detection shows one marker: a ray two markers would be placed on (one behind the other
-  // along the camera's line of sight) is neither's.
+  // One detection shows one marker: a ray that a tracked marker lies on (a lid the tracker placed
+  // on it) or that another marker would be placed on too (one behind the other along the
+  // camera's line of sight) is not this marker's.
   for (int m = 0; m < markers; ++m) {
-    if (ray_of_marker[m] >= 0 && claims[ray_of_marker[m]] > 1) placed[m].reset();
+    if (ray_of_marker[m] < 0) continue;
+    const SingleViewRay& ray = rays[ray_of_marker[m]];
+    const auto on_this_ray = [&](const Eigen::Vector3d& p) {
+      const std::optional<Eigen::Vector3d> on_ray = NearestInFront(ray, p);
+      return on_ray && (*on_ray - p).squaredNorm() < 1e-12;
+    };
+    for (int other = 0; other < markers && placed[m]; ++other) {
+      if (other == m) continue;
+      if ((tracked.markers[other].valid() && on_this_ray(tracked.markers[other].position_in_rig)) ||
+          ray_of_marker[other] == ray_of_marker[m]) {
+        placed[m].reset();
+      }
+    }
   }
   return placed;
 }
