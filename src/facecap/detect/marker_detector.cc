@@ -122,32 +122,6 @@ void SetBits(uint64_t* row, int x0, int x1) {
   }
 }
 
-// Appends the runs of set bits of a row of `n` pixels (bits past n zero) to `runs`. A run starts
-// or ends where a bit differs from the one before it: the set bits of row ^ (row << 1) mark the
-// transitions, a word at a time.
-void ExtractRuns(const uint64_t* row, int n, std::vector<Run>& runs) {
-  const int words = (n + 63) >> 6;
-  uint64_t carry = 0;  // The last bit of the word before.
-  bool inside = false;
-  int start = 0;
-  for (int q = 0; q < words; ++q) {
-    const uint64_t word = row[q];
-    uint64_t transitions = word ^ ((word << 1) | carry);
-    carry = word >> 63;
-    while (transitions != 0) {
-      const int x = q * 64 + std::countr_zero(transitions);
-      transitions &= transitions - 1;
-      if (inside) {
-        runs.push_back({start, x});
-      } else {
-        start = x;
-      }
-      inside = !inside;
-    }
-  }
-  if (inside) runs.push_back({start, n});
-}
-
 // ORs n bytes of 0 or 1 (readable up to the next multiple of 8) into a bit row from pixel `pos`.
 void OrPackedBytes(const uint8_t* bytes, int n, uint64_t* row, int pos) {
   for (int i = 0; i < n; i += 8) {
@@ -436,90 +410,130 @@ void ClosedEdgeMask(const cv::Mat& grey, const PixelRect& rect, int threshold, b
   }
 }
 
+// Grows `values` (never shrinks it) so that it holds at least `count` elements. The run
+// passes below write through raw pointers and keep their counts in the row-begin arrays; the
+// vectors' sizes are only capacities.
+template <typename T>
+T* EnsureSize(std::vector<T>& values, size_t count) {
+  if (values.size() < count) values.resize(std::max(count, 2 * values.size()));
+  return values.data();
+}
+
 // The holes of a bit-row mask over `rect` (s.stride words a row): its background runs
-// (s.bg_runs, s.bg_row_begin), their regions (4-connected; s.bg_parent, s.bg_area) and whether
-// each run lies in a hole (s.bg_hole), a region that touches no side of the rect lying inside
-// the image and holds at most max_area_px pixels; also the mask's own runs (s.fg_runs,
-// s.fg_row_begin). Run-length throughout: the work grows with the number of runs, not of pixels.
+// (s.bg_runs, s.bg_row_begin), their regions (4-connected; s.bg_parent, each run's root, and at
+// the root s.bg_area and s.bg_touches_any) and whether each run lies in a hole (s.bg_hole), a
+// region that touches no side of the rect lying inside the image and holds at most max_area_px
+// pixels; also the mask's own runs (s.fg_runs, s.fg_row_begin). The counts are the row-begin
+// arrays' last entries. Run-length throughout: the work grows with the number of runs, not of
+// pixels.
 void FindHoles(const std::vector<uint64_t>& mask, const PixelRect& rect, int image_width,
                int image_height, int max_area_px, MarkerDetector::Scratch& s) {
   const int w = rect.width(), h = rect.height();
   const bool left_inside = rect.x0 > 0, right_inside = rect.x1 < image_width;
   const bool top_inside = rect.y0 > 0, bottom_inside = rect.y1 < image_height;
-
-  s.fg_runs.clear();
   s.fg_row_begin.resize(h + 1);
-  for (int j = 0; j < h; ++j) {
-    s.fg_row_begin[j] = static_cast<int>(s.fg_runs.size());
-    ExtractRuns(mask.data() + static_cast<size_t>(j) * s.stride, w, s.fg_runs);
-  }
-  s.fg_row_begin[h] = static_cast<int>(s.fg_runs.size());
-
-  // Background runs: the gaps before, between and after the foreground runs of each row (n + 1
-  // per row, some empty).
-  s.bg_runs.clear();
   s.bg_row_begin.resize(h + 1);
+  int* fg_row_begin = s.fg_row_begin.data();
+  int* bg_row_begin = s.bg_row_begin.data();
+
+  // The runs of each row: a run starts or ends where a bit differs from the one before it (the
+  // set bits of row ^ (row << 1)); the background runs are the gaps before, between and after
+  // the foreground runs (n + 1 per row, some empty: an empty run is a region of its own, of no
+  // area). Each background run starts as its own region, its area and sides at itself.
+  const int row_capacity = w / 2 + 2;
+  int fg_count = 0, bg_count = 0;
   for (int j = 0; j < h; ++j) {
-    s.bg_row_begin[j] = static_cast<int>(s.bg_runs.size());
-    int x = 0;
-    for (int k = s.fg_row_begin[j]; k < s.fg_row_begin[j + 1]; ++k) {
-      s.bg_runs.push_back({x, s.fg_runs[k].x0});
-      x = s.fg_runs[k].x1;
-    }
-    s.bg_runs.push_back({x, w});
-  }
-  s.bg_row_begin[h] = static_cast<int>(s.bg_runs.size());
-  const int bg_count = static_cast<int>(s.bg_runs.size());
-  s.bg_parent.resize(bg_count);
-  int* parent = s.bg_parent.data();
-  const Run* runs = s.bg_runs.data();
-  for (int i = 0; i < bg_count; ++i) parent[i] = i;
-  // Overlapping runs of consecutive rows join: each pair found by advancing the run that ends
-  // first (no branch on which), a run's first overlap joining it to the region above directly.
-  for (int j = 1; j < h; ++j) {
-    int a = s.bg_row_begin[j - 1], b = s.bg_row_begin[j];
-    const int a_end = s.bg_row_begin[j], b_end = s.bg_row_begin[j + 1];
-    while (a < a_end && b < b_end) {
-      const Run ra = runs[a], rb = runs[b];
-      if (std::max(ra.x0, rb.x0) < std::min(ra.x1, rb.x1)) {
-        if (parent[b] == b) {
-          parent[b] = FindRoot(s.bg_parent, a);  // Smaller than b: labels follow raster order.
+    Run* fg = EnsureSize(s.fg_runs, fg_count + row_capacity);
+    Run* bg = EnsureSize(s.bg_runs, bg_count + row_capacity);
+    int* parent = EnsureSize(s.bg_parent, bg_count + row_capacity);
+    int* area = EnsureSize(s.bg_area, bg_count + row_capacity);
+    uint8_t* touches = EnsureSize(s.bg_touches, bg_count + row_capacity);
+    uint8_t* touches_any = EnsureSize(s.bg_touches_any, bg_count + row_capacity);
+    fg_row_begin[j] = fg_count;
+    bg_row_begin[j] = bg_count;
+    const bool row_touches = (j == 0 && top_inside) || (j == h - 1 && bottom_inside);
+    const bool row_edge = j == 0 || j == h - 1;
+    const auto add_background = [&](int x0, int x1) {
+      bg[bg_count] = {x0, x1};
+      parent[bg_count] = bg_count;
+      area[bg_count] = x1 - x0;
+      const bool first = x0 == 0, last = x1 == w;
+      touches[bg_count] = row_touches | (first & left_inside) | (last & right_inside);
+      touches_any[bg_count] = row_edge | first | last;
+      ++bg_count;
+    };
+    const uint64_t* row = mask.data() + static_cast<size_t>(j) * s.stride;
+    const int words = (w + 63) >> 6;
+    uint64_t carry = 0;  // The last bit of the word before.
+    int start = 0, gap_start = 0;
+    bool inside = false;
+    for (int q = 0; q < words; ++q) {
+      const uint64_t word = row[q];
+      uint64_t transitions = word ^ ((word << 1) | carry);
+      carry = word >> 63;
+      while (transitions != 0) {
+        const int x = q * 64 + std::countr_zero(transitions);
+        transitions &= transitions - 1;
+        if (inside) {
+          fg[fg_count++] = {start, x};
+          gap_start = x;
         } else {
-          Unite(s.bg_parent, a, b);
+          add_background(gap_start, x);
+          start = x;
         }
+        inside = !inside;
       }
-      const bool a_ends_first = ra.x1 < rb.x1;
-      a += a_ends_first;
-      b += !a_ends_first;
     }
+    if (inside) {
+      fg[fg_count++] = {start, w};
+      gap_start = w;
+    }
+    add_background(gap_start, w);
   }
-  s.bg_area.assign(bg_count, 0);
-  s.bg_touches.assign(bg_count, 0);
-  s.bg_touches_any.assign(bg_count, 0);
-  // Raw pointers: the byte stores would otherwise make the compiler reload every vector's data.
+  fg_row_begin[h] = fg_count;
+  bg_row_begin[h] = bg_count;
+
+  // Overlapping runs of consecutive rows join, a region's area and sides gathering at its root
+  // (the smaller: labels follow raster order). A run's first overlap above joins it to that
+  // region directly; the runs above that it overlaps further are the next ones, up to its end.
+  // The last run of a row ends at the row's end, so that the scans above stop within the row.
+  int* parent = s.bg_parent.data();
   int* area = s.bg_area.data();
   uint8_t* touches = s.bg_touches.data();
   uint8_t* touches_any = s.bg_touches_any.data();
-  for (int j = 0; j < h; ++j) {
-    const bool row_touches = (j == 0 && top_inside) || (j == h - 1 && bottom_inside);
-    const bool row_edge = j == 0 || j == h - 1;
-    for (int k = s.bg_row_begin[j]; k < s.bg_row_begin[j + 1]; ++k) {
-      const Run run = runs[k];
-      // Every run points at its root from here on: later passes read s.bg_parent directly. An
-      // empty run is a region of its own, of no area.
-      const int root = FindRoot(s.bg_parent, k);
-      parent[k] = root;
-      area[root] += run.x1 - run.x0;
-      const bool first = run.x0 == 0, last = run.x1 == w;
-      touches[root] |= row_touches | (first & left_inside) | (last & right_inside);
-      touches_any[root] |= row_edge | first | last;
+  const Run* runs = s.bg_runs.data();
+  const auto join = [&](int root, int b) {
+    parent[b] = root;
+    area[root] += area[b];
+    touches[root] |= touches[b];
+    touches_any[root] |= touches_any[b];
+  };
+  for (int j = 1; j < h; ++j) {
+    int a = bg_row_begin[j - 1];
+    for (int b = bg_row_begin[j]; b < bg_row_begin[j + 1]; ++b) {
+      const Run rb = runs[b];
+      if (rb.x1 <= rb.x0) continue;  // Empty: a region of its own.
+      while (runs[a].x1 <= rb.x0) ++a;
+      if (runs[a].x0 >= rb.x1) continue;  // Under a foreground run: nothing above.
+      join(FindRoot(s.bg_parent, a), b);
+      while (runs[a].x1 < rb.x1) {
+        ++a;
+        if (runs[a].x0 >= rb.x1) break;
+        const int root_a = FindRoot(s.bg_parent, a), root_b = FindRoot(s.bg_parent, b);
+        if (root_a < root_b) {
+          join(root_a, root_b);
+        } else if (root_b < root_a) {
+          join(root_b, root_a);
+        }
+      }
     }
   }
-  s.bg_hole.resize(bg_count);
+  // Every run points at its root from here on: later passes read s.bg_parent directly.
+  uint8_t* hole = EnsureSize(s.bg_hole, bg_count);
   for (int k = 0; k < bg_count; ++k) {
-    const int root = s.bg_parent[k];
-    s.bg_hole[k] = s.bg_runs[k].x1 > s.bg_runs[k].x0 && s.bg_touches[root] == 0 &&
-                   s.bg_area[root] <= max_area_px;
+    const int root = FindRoot(s.bg_parent, k);
+    parent[k] = root;
+    hole[k] = runs[k].x1 > runs[k].x0 && touches[root] == 0 && area[root] <= max_area_px;
   }
 }
 
@@ -539,7 +553,7 @@ void FillEnclosedByEitherSide(const cv::Mat& grey, const PixelRect& rect, int im
   if (s.either.empty()) return;
   FindHoles(s.either, rect, image_width, image_height, max_area_px, s);
   const int w = rect.width(), h = rect.height();
-  const int bg_count = static_cast<int>(s.bg_runs.size());
+  const int bg_count = s.bg_row_begin[h];
   // Per hole (at its root): grey sums inside and of the pixels beside its runs, their counts,
   // and how many of those are marker-side edges.
   s.hole_inside.assign(bg_count, 0);
@@ -595,7 +609,7 @@ void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, i
   // Filled runs: foreground runs joined across the holes between them.
   s.filled_runs.clear();
   s.filled_row_begin.resize(h + 1);
-  s.fg_to_filled.resize(s.fg_runs.size());
+  s.fg_to_filled.resize(s.fg_row_begin[h]);
   for (int j = 0; j < h; ++j) {
     s.filled_row_begin[j] = static_cast<int>(s.filled_runs.size());
     int start = -1, end = -1;
@@ -626,24 +640,20 @@ void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, i
   const int run_count = static_cast<int>(s.filled_runs.size());
   s.fg_parent.resize(run_count);
   for (int i = 0; i < run_count; ++i) s.fg_parent[i] = i;
+  // 8-connected: runs of consecutive rows join where they overlap or touch diagonally. A run's
+  // first such run above gives it its region directly; the next ones above, up to its end, join
+  // theirs to it.
+  const Run* filled = s.filled_runs.data();
   for (int j = 1; j < h; ++j) {
-    int a = s.filled_row_begin[j - 1], b = s.filled_row_begin[j];
-    const int a_end = s.filled_row_begin[j], b_end = s.filled_row_begin[j + 1];
-    while (a < a_end && b < b_end) {
-      const Run& ra = s.filled_runs[a];
-      const Run& rb = s.filled_runs[b];
-      if (ra.x1 < rb.x0) {  // 8-connected: touching diagonally counts.
-        ++a;
-      } else if (rb.x1 < ra.x0) {
-        ++b;
-      } else {
-        Unite(s.fg_parent, a, b);
-        if (ra.x1 < rb.x1) {
-          ++a;
-        } else {
-          ++b;
-        }
-      }
+    int a = s.filled_row_begin[j - 1];
+    const int a_end = s.filled_row_begin[j];
+    for (int b = s.filled_row_begin[j]; b < s.filled_row_begin[j + 1]; ++b) {
+      const Run rb = filled[b];
+      while (a < a_end && filled[a].x1 < rb.x0) ++a;
+      if (a == a_end) break;
+      if (filled[a].x0 > rb.x1) continue;
+      s.fg_parent[b] = FindRoot(s.fg_parent, a);
+      while (a + 1 < a_end && filled[a + 1].x0 <= rb.x1) Unite(s.fg_parent, ++a, b);
     }
   }
 
@@ -688,7 +698,7 @@ void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, i
   // A background region enclosed in the rect, too large to fill, with one region on its left
   // and right in every row, lies inside that region's ring: whole, that region is too large.
   constexpr int kNone = -1, kSeveral = -2;
-  const int bg_count = static_cast<int>(s.bg_runs.size());
+  const int bg_count = s.bg_row_begin[h];
   s.bg_sole_component.assign(bg_count, kNone);
   for (int j = 0; j < h; ++j) {
     const int fg_begin = s.fg_row_begin[j], n = s.fg_row_begin[j + 1] - fg_begin;
