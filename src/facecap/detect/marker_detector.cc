@@ -47,6 +47,18 @@ struct Run {
   int32_t x1;
 };
 
+// The grey sums of a hole enclosed by edges of either side (FillEnclosedByEitherSide): inside
+// it, and beside its runs, with how many of those are marker-side edges.
+struct HoleSums {
+  int64_t inside = 0, beside = 0;
+  int inside_count = 0, beside_count = 0, beside_marker_side = 0;
+};
+
+// A background run of a hole: its index, its row in the rect and its hole's HoleSums.
+struct HoleRun {
+  int run = 0, row = 0, slot = 0;
+};
+
 // A pixel of the background ring around a measured region: offsets from the region's box centre.
 struct RingPixel {
   int u = 0, v = 0;
@@ -200,8 +212,9 @@ struct MarkerDetector::Scratch {
   std::vector<int> run_row, next_run;
   std::vector<uint8_t> bg_touches, bg_touches_any, bg_hole;
   std::vector<int> fg_to_filled, bg_sole_component;
-  std::vector<int64_t> hole_inside, hole_beside;
-  std::vector<int> hole_inside_count, hole_beside_count, hole_beside_marker_side;
+  std::vector<int> hole_slot;
+  std::vector<HoleSums> hole_sums;
+  std::vector<HoleRun> hole_runs;
   std::vector<int> root_component;
   std::vector<Component> components;
 
@@ -553,44 +566,46 @@ void FillEnclosedByEitherSide(const cv::Mat& grey, const PixelRect& rect, int im
   if (s.either.empty()) return;
   FindHoles(s.either, rect, image_width, image_height, max_area_px, s);
   const int w = rect.width(), h = rect.height();
-  const int bg_count = s.bg_row_begin[h];
-  // Per hole (at its root): grey sums inside and of the pixels beside its runs, their counts,
-  // and how many of those are marker-side edges.
-  s.hole_inside.assign(bg_count, 0);
-  s.hole_beside.assign(bg_count, 0);
-  s.hole_inside_count.assign(bg_count, 0);
-  s.hole_beside_count.assign(bg_count, 0);
-  s.hole_beside_marker_side.assign(bg_count, 0);
+  // Per hole: grey sums inside and of the pixels beside its runs, their counts, and how many of
+  // those are marker-side edges; gathered from its runs (s.hole_runs) in one pass over the
+  // rows, then tested.
+  s.hole_slot.assign(s.bg_row_begin[h], -1);  // Per root: its entry in s.hole_sums.
+  s.hole_sums.clear();
+  s.hole_runs.clear();
   for (int j = 0; j < h; ++j) {
     const uint8_t* pixels = grey.ptr<uint8_t>(rect.y0 + j) + rect.x0;
     const uint64_t* marker_side = s.closed.data() + static_cast<size_t>(j) * s.stride;
     for (int k = s.bg_row_begin[j]; k < s.bg_row_begin[j + 1]; ++k) {
       if (!s.bg_hole[k]) continue;
       const Run& run = s.bg_runs[k];
-      const int root = s.bg_parent[k];
+      int& slot = s.hole_slot[s.bg_parent[k]];
+      if (slot < 0) {
+        slot = static_cast<int>(s.hole_sums.size());
+        s.hole_sums.emplace_back();
+      }
+      s.hole_runs.push_back({k, j, slot});
+      HoleSums& sums = s.hole_sums[slot];
       int64_t sum = 0;
       for (int x = run.x0; x < run.x1; ++x) sum += pixels[x];
-      s.hole_inside[root] += sum;
-      s.hole_inside_count[root] += run.x1 - run.x0;
+      sums.inside += sum;
+      sums.inside_count += run.x1 - run.x0;
       for (const int x : {run.x0 - 1, run.x1}) {
         if (x < 0 || x >= w) continue;  // The image's side: nothing beside the run there.
-        s.hole_beside[root] += pixels[x];
-        ++s.hole_beside_count[root];
-        s.hole_beside_marker_side[root] += static_cast<int>((marker_side[x >> 6] >> (x & 63)) & 1);
+        sums.beside += pixels[x];
+        ++sums.beside_count;
+        sums.beside_marker_side += static_cast<int>((marker_side[x >> 6] >> (x & 63)) & 1);
       }
     }
   }
-  for (int j = 0; j < h; ++j) {
-    uint64_t* marker_side = s.closed.data() + static_cast<size_t>(j) * s.stride;
-    for (int k = s.bg_row_begin[j]; k < s.bg_row_begin[j + 1]; ++k) {
-      if (!s.bg_hole[k]) continue;
-      const int root = s.bg_parent[k];
-      const int beside = s.hole_beside_count[root];
-      if (beside == 0 || 2 * s.hole_beside_marker_side[root] < beside) continue;
-      // sign x (mean inside - mean beside) > 0, in integers.
-      const int64_t lift =
-          s.hole_inside[root] * beside - s.hole_beside[root] * s.hole_inside_count[root];
-      if (side_sign * lift > 0) SetBits(marker_side, s.bg_runs[k].x0, s.bg_runs[k].x1);
+  for (const HoleRun& hole_run : s.hole_runs) {
+    const HoleSums& sums = s.hole_sums[hole_run.slot];
+    const int beside = sums.beside_count;
+    if (beside == 0 || 2 * sums.beside_marker_side < beside) continue;
+    // sign x (mean inside - mean beside) > 0, in integers.
+    const int64_t lift = sums.inside * beside - sums.beside * sums.inside_count;
+    if (side_sign * lift > 0) {
+      const Run& run = s.bg_runs[hole_run.run];
+      SetBits(s.closed.data() + static_cast<size_t>(hole_run.row) * s.stride, run.x0, run.x1);
     }
   }
 }
