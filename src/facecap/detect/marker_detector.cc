@@ -1236,6 +1236,23 @@ bool SortedByRows(const MarkerDetection& a, const MarkerDetection& b) {
   return a.x_px < b.x_px;
 }
 
+// Each window's list of result.detections nearest its centre first (ties: the lower index).
+void SortNearestFirst(const std::vector<SearchWindow>& windows, MarkerDetectionResult& result) {
+  for (size_t w = 0; w < windows.size(); ++w) {
+    auto& list = result.window_detections[w];
+    const SearchWindow& window = windows[w];
+    auto distance2 = [&](int d) {
+      const double dx = result.detections[d].x_px - window.x_px;
+      const double dy = result.detections[d].y_px - window.y_px;
+      return dx * dx + dy * dy;
+    };
+    std::sort(list.begin(), list.end(), [&](int a, int b) {
+      const double da = distance2(a), db = distance2(b);
+      return da != db ? da < db : a < b;
+    });
+  }
+}
+
 }  // namespace
 
 MarkerDetector::MarkerDetector(MarkerDetectorOptions options)
@@ -1365,13 +1382,35 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
     whole.converted_from_colour = result.converted_from_colour;
     whole.warnings.insert(whole.warnings.begin(), result.warnings.begin(), result.warnings.end());
     result = std::move(whole);
-    for (size_t d = 0; d < result.detections.size(); ++d) {
-      for (int w = 0; w < count; ++w) {
-        if (Holds(windows[w], result.detections[d]))
-          found.push_back({static_cast<int64_t>(d), w, result.detections[d]});
+    // The whole image's detections that a window holds, in their order (by rows): each window's
+    // found among the detections of its rows.
+    std::vector<MarkerDetection>& detections = result.detections;
+    result.window_detections.assign(windows.size(), {});
+    std::vector<int> kept(detections.size(), -1);
+    for (int w = 0; w < count; ++w) {
+      const SearchWindow& window = windows[w];
+      auto it = std::lower_bound(
+          detections.begin(), detections.end(), window.y_px - window.radius_px,
+          [](const MarkerDetection& detection, double y) { return detection.y_px < y; });
+      for (; it != detections.end() && it->y_px <= window.y_px + window.radius_px; ++it) {
+        if (!Holds(window, *it)) continue;
+        const int d = static_cast<int>(it - detections.begin());
+        kept[d] = 1;
+        result.window_detections[w].push_back(d);
       }
     }
-    result.detections.clear();
+    int next = 0;
+    for (size_t d = 0; d < detections.size(); ++d) {
+      if (kept[d] < 0) continue;
+      kept[d] = next;
+      detections[next++] = detections[d];
+    }
+    detections.resize(next);
+    for (std::vector<int>& list : result.window_detections) {
+      for (int& d : list) d = kept[d];
+    }
+    SortNearestFirst(windows, result);
+    return result;
   }
   result.window_detections.assign(windows.size(), {});
   for (int c = 0; c < count && !examine_whole; ++c) {
@@ -1471,19 +1510,7 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
                                      std::pair<int64_t, int>{f.key, -1});
     result.window_detections[f.window].push_back(it->second);
   }
-  for (size_t w = 0; w < windows.size(); ++w) {
-    auto& list = result.window_detections[w];
-    const SearchWindow& window = windows[w];
-    auto distance2 = [&](int d) {
-      const double dx = result.detections[d].x_px - window.x_px;
-      const double dy = result.detections[d].y_px - window.y_px;
-      return dx * dx + dy * dy;
-    };
-    std::sort(list.begin(), list.end(), [&](int a, int b) {
-      const double da = distance2(a), db = distance2(b);
-      return da != db ? da < db : a < b;
-    });
-  }
+  SortNearestFirst(windows, result);
   return result;
 }
 
