@@ -82,7 +82,7 @@ constexpr int kMaxMagnitude = 2040;  // |gx| + |gy| of the 3x3 Sobel on 8-bit gr
 // the disc cannot be told from noise: such a pixel weighs nothing in the centroid.
 constexpr double kMinCoverageStep = 4;
 
-int FindRoot(std::vector<int>& parent, int i) {
+int FindRoot(int* parent, int i) {
   int root = i;
   while (parent[root] != root) root = parent[root];
   while (parent[i] != root) {
@@ -94,7 +94,7 @@ int FindRoot(std::vector<int>& parent, int i) {
 }
 
 // The smaller index becomes the root, so that labels follow raster order deterministically.
-void Unite(std::vector<int>& parent, int a, int b) {
+void Unite(int* parent, int a, int b) {
   a = FindRoot(parent, a);
   b = FindRoot(parent, b);
   if (a < b) {
@@ -215,7 +215,6 @@ struct MarkerDetector::Scratch {
   std::vector<int> hole_slot;
   std::vector<HoleSums> hole_sums;
   std::vector<HoleRun> hole_runs;
-  std::vector<int> root_component;
   std::vector<Component> components;
 
   // Bit masks over a measured region's patch (MeasureComponent).
@@ -528,11 +527,11 @@ void FindHoles(const std::vector<uint64_t>& mask, const PixelRect& rect, int ima
       if (rb.x1 <= rb.x0) continue;  // Empty: a region of its own.
       while (runs[a].x1 <= rb.x0) ++a;
       if (runs[a].x0 >= rb.x1) continue;  // Under a foreground run: nothing above.
-      join(FindRoot(s.bg_parent, a), b);
+      join(FindRoot(parent, a), b);
       while (runs[a].x1 < rb.x1) {
         ++a;
         if (runs[a].x0 >= rb.x1) break;
-        const int root_a = FindRoot(s.bg_parent, a), root_b = FindRoot(s.bg_parent, b);
+        const int root_a = FindRoot(parent, a), root_b = FindRoot(parent, b);
         if (root_a < root_b) {
           join(root_a, root_b);
         } else if (root_b < root_a) {
@@ -544,7 +543,7 @@ void FindHoles(const std::vector<uint64_t>& mask, const PixelRect& rect, int ima
   // Every run points at its root from here on: later passes read s.bg_parent directly.
   uint8_t* hole = EnsureSize(s.bg_hole, bg_count);
   for (int k = 0; k < bg_count; ++k) {
-    const int root = FindRoot(s.bg_parent, k);
+    const int root = FindRoot(parent, k);
     parent[k] = root;
     hole[k] = runs[k].x1 > runs[k].x0 && touches[root] == 0 && area[root] <= max_area_px;
   }
@@ -667,13 +666,14 @@ void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, i
       while (a < a_end && filled[a].x1 < rb.x0) ++a;
       if (a == a_end) break;
       if (filled[a].x0 > rb.x1) continue;
-      s.fg_parent[b] = FindRoot(s.fg_parent, a);
-      while (a + 1 < a_end && filled[a + 1].x0 <= rb.x1) Unite(s.fg_parent, ++a, b);
+      s.fg_parent[b] = FindRoot(s.fg_parent.data(), a);
+      while (a + 1 < a_end && filled[a + 1].x0 <= rb.x1) Unite(s.fg_parent.data(), ++a, b);
     }
   }
 
+  // A region's root is its first run in raster order (the smaller root wins every union), so
+  // that its component is numbered when the scan reaches it.
   s.components.clear();
-  s.root_component.assign(run_count, -1);
   s.run_component.resize(run_count);
   s.run_row.resize(run_count);
   s.next_run.resize(run_count);
@@ -681,11 +681,10 @@ void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, i
     const int y = rect.y0 + j;
     for (int k = s.filled_row_begin[j]; k < s.filled_row_begin[j + 1]; ++k) {
       const Run& run = s.filled_runs[k];
-      const int root = FindRoot(s.fg_parent, k);
-      int c = s.root_component[root];
-      if (c < 0) {
+      const int root = FindRoot(s.fg_parent.data(), k);
+      int c;
+      if (root == k) {
         c = static_cast<int>(s.components.size());
-        s.root_component[root] = c;
         Component component;
         component.bbox = {rect.x0 + run.x0, y, rect.x0 + run.x1, y + 1};
         component.key = static_cast<int64_t>(y) * image_width + rect.x0 + run.x0;
@@ -693,6 +692,7 @@ void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, i
         component.last_run = k;
         s.components.push_back(component);
       } else {
+        c = s.run_component[root];
         s.next_run[s.components[c].last_run] = k;
         s.components[c].last_run = k;
       }
@@ -1356,12 +1356,12 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
     for (int j = i + 1; j < count; ++j) {
       if (first_rects[by_x[j]].x0 >= first_rects[by_x[i]].x1 + kGrowStep) break;
       if (Overlap(first_rects[by_x[i]], first_rects[by_x[j]], kGrowStep)) {
-        Unite(cluster_of, by_x[i], by_x[j]);
+        Unite(cluster_of.data(), by_x[i], by_x[j]);
       }
     }
   }
   std::vector<std::vector<int>> members(count);
-  for (int w = 0; w < count; ++w) members[FindRoot(cluster_of, w)].push_back(w);
+  for (int w = 0; w < count; ++w) members[FindRoot(cluster_of.data(), w)].push_back(w);
   std::vector<PixelRect> cluster_bounds(count);
   double covered = 0;
   for (int c = 0; c < count; ++c) {
