@@ -205,6 +205,8 @@ struct MarkerDetector::Scratch {
   std::vector<uint64_t> or_row;
   std::vector<uint32_t> histogram;
 
+  // Runs and their regions. FindHoles's arrays (fg_ and bg_) only grow: their counts are the
+  // row-begin arrays' last entries.
   std::vector<Run> fg_runs, bg_runs, filled_runs;
   std::vector<int> fg_row_begin, bg_row_begin, filled_row_begin;
   std::vector<int> bg_parent, bg_area, fg_parent, run_component;
