@@ -163,6 +163,15 @@ void FrameSetProcessor::AcquireAtTheFittedFace(const ExpressionFrame& expression
       expression.weighed->marker_standard_error_per_mm, points_in_rig_,
       options_.fitted_face_max_standard_error, options_.fitted_face_radius_mm);
   const Rigid3 face_from_rig = tracked->rig_from_face.Inverse();
+  // Marker m found at `position_in_rig` (point p of the frame's, or -1 on a single view's ray).
+  const auto recover = [&](size_t m, int p, const Eigen::Vector3d& position_in_rig) {
+    TrackedMarker& marker = tracked->markers[m];
+    marker.state = TrackedMarkerState::kRecovered;
+    marker.point = p;
+    marker.position_in_rig = position_in_rig;
+    marker.displacement_in_face = face_from_rig * position_in_rig - tracker_.neutral_in_face()[m];
+    ++tracked->acquired_at_fitted_face;
+  };
   std::vector<Eigen::Vector3d>& distractors = tracked->distractors_in_face;
   for (size_t m = 0; m < point_of_marker.size(); ++m) {
     const int p = point_of_marker[m];
@@ -176,12 +185,7 @@ void FrameSetProcessor::AcquireAtTheFittedFace(const ExpressionFrame& expression
             options_.release_two_view_residual_mm) {
       continue;
     }
-    TrackedMarker& marker = tracked->markers[m];
-    marker.state = TrackedMarkerState::kRecovered;
-    marker.point = p;
-    marker.position_in_rig = points_in_rig_[p];
-    marker.displacement_in_face = displacement_in_face;
-    ++tracked->acquired_at_fitted_face;
+    recover(m, p, points_in_rig_[p]);
     // The point is the marker's now, not a spurious point for the next frame to expect.
     std::erase_if(distractors, [&](const Eigen::Vector3d& distractor) {
       return (distractor - in_face).squaredNorm() < 1e-12;
@@ -198,13 +202,7 @@ void FrameSetProcessor::AcquireAtTheFittedFace(const ExpressionFrame& expression
       expression.weighed->marker_standard_error_per_mm, single_view_rays_,
       options_.fitted_face_max_standard_error, options_.fitted_face_ray_radius_mm);
   for (size_t m = 0; m < on_ray.size(); ++m) {
-    if (!on_ray[m]) continue;
-    TrackedMarker& marker = tracked->markers[m];
-    marker.state = TrackedMarkerState::kRecovered;
-    marker.point = -1;
-    marker.position_in_rig = *on_ray[m];
-    marker.displacement_in_face = face_from_rig * *on_ray[m] - tracker_.neutral_in_face()[m];
-    ++tracked->acquired_at_fitted_face;
+    if (on_ray[m]) recover(m, -1, *on_ray[m]);
   }
 }
 
