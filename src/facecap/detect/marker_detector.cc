@@ -1233,6 +1233,13 @@ bool Holds(const SearchWindow& window, const MarkerDetection& detection) {
   return dx * dx + dy * dy <= window.radius_px * window.radius_px;
 }
 
+// Whether a region's box, grown by `reach`, comes within the window's disc (see DetectInWindows).
+bool Reaches(const PixelRect& b, int reach, const SearchWindow& window) {
+  const double dx = std::max({b.x0 - reach - window.x_px, 0.0, window.x_px - (b.x1 - 1 + reach)});
+  const double dy = std::max({b.y0 - reach - window.y_px, 0.0, window.y_px - (b.y1 - 1 + reach)});
+  return dx * dx + dy * dy <= window.radius_px * window.radius_px;
+}
+
 bool SortedByRows(const MarkerDetection& a, const MarkerDetection& b) {
   if (a.y_px != b.y_px) return a.y_px < b.y_px;
   return a.x_px < b.x_px;
@@ -1255,6 +1262,33 @@ void SortNearestFirst(const std::vector<SearchWindow>& windows, MarkerDetectionR
   }
 }
 
+// Labels the whole of `grey` and measures the candidates whose box `wanted` holds, appending
+// their detections to result.detections in the order of the regions' first pixels.
+template <typename Wanted>
+void MeasureWholeImage(const cv::Mat& grey, const MarkerDetectorOptions& options,
+                       MarkerDetector::Scratch& s, MarkerDetectionResult& result,
+                       const Wanted& wanted) {
+  const PixelRect whole = {0, 0, grey.cols, grey.rows};
+  result.gradient_threshold = options.threshold_mode == GradientThresholdMode::kFixed
+                                  ? options.gradient_threshold
+                                  : AutomaticThreshold(grey, {whole}, options, s);
+  ClosedEdgeMask(grey, whole, result.gradient_threshold, options.close_gaps, EdgeSideSign(options),
+                 EdgeSideMargin(options), s);
+  FillAndLabel(grey, whole, grey.cols, grey.rows, options.max_area_px, EdgeSideSign(options), s);
+  result.components = static_cast<int>(s.components.size());
+  for (const Component& component : s.components) {
+    if (component.area < options.min_area_px || component.area > options.max_area_px ||
+        component.encloses_large_hole || !wanted(component.bbox))
+      continue;
+    if (result.candidates == options.max_candidates) {
+      NoteCap(options, result);
+      break;
+    }
+    ++result.candidates;
+    MeasureComponent(grey, whole, component, options, s, result.detections);
+  }
+}
+
 }  // namespace
 
 MarkerDetector::MarkerDetector(MarkerDetectorOptions options)
@@ -1266,29 +1300,9 @@ MarkerDetector::MarkerDetector(MarkerDetector&&) noexcept = default;
 MarkerDetector& MarkerDetector::operator=(MarkerDetector&&) noexcept = default;
 
 MarkerDetectionResult MarkerDetector::Detect(const cv::Mat& image) {
-  Scratch& s = *scratch_;
   MarkerDetectionResult result;
-  const cv::Mat& grey = GreyOf(image, s, result);
-  const PixelRect whole = {0, 0, grey.cols, grey.rows};
-  result.gradient_threshold = options_.threshold_mode == GradientThresholdMode::kFixed
-                                  ? options_.gradient_threshold
-                                  : AutomaticThreshold(grey, {whole}, options_, s);
-  ClosedEdgeMask(grey, whole, result.gradient_threshold, options_.close_gaps,
-                 EdgeSideSign(options_), EdgeSideMargin(options_), s);
-  FillAndLabel(grey, whole, grey.cols, grey.rows, options_.max_area_px, EdgeSideSign(options_), s);
-  result.components = static_cast<int>(s.components.size());
-  for (int c = 0; c < result.components; ++c) {
-    const Component& component = s.components[c];
-    if (component.area < options_.min_area_px || component.area > options_.max_area_px ||
-        component.encloses_large_hole)
-      continue;
-    if (result.candidates == options_.max_candidates) {
-      NoteCap(options_, result);
-      break;
-    }
-    ++result.candidates;
-    MeasureComponent(grey, whole, component, options_, s, result.detections);
-  }
+  const cv::Mat& grey = GreyOf(image, *scratch_, result);
+  MeasureWholeImage(grey, options_, *scratch_, result, [](const PixelRect&) { return true; });
   std::sort(result.detections.begin(), result.detections.end(), SortedByRows);
   return result;
 }
@@ -1306,11 +1320,13 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
   const int max_growth =
       2 * static_cast<int>(std::ceil(std::sqrt(static_cast<double>(options_.max_area_px))));
 
-  // A window examines its disc's square grown by centroid_grow_px: a region's centroid is a
-  // weighted mean of its grown pixels, so only a region whose box so grown reaches the disc can
-  // hold a centroid inside it, and every such region (but one curling round the disc without
-  // coming within centroid_grow_px of it, which no marker does) has a pixel in there.
-  const int reach = options_.centroid_grow_px;
+  // A window examines its disc's square grown by `reach`: a region's centroid is a weighted
+  // mean of its grown pixels, and the rim fit moves it by at most kMaxRimShiftPx, so only a
+  // region whose box so grown reaches the disc can hold a detection inside it, and every such
+  // region (but one curling round the disc without coming within `reach` of it, which no marker
+  // does) has a pixel in there.
+  const int reach = options_.centroid_grow_px +
+                    (options_.rim_fit ? static_cast<int>(std::ceil(kMaxRimShiftPx)) : 0);
   std::vector<PixelRect> first_rects(windows.size());
   for (size_t w = 0; w < windows.size(); ++w) {
     const SearchWindow& window = windows[w];
@@ -1380,10 +1396,23 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
   const bool examine_whole = options_.threshold_mode == GradientThresholdMode::kFixed &&
                              covered > options_.window_full_frame_share * width * height;
   if (examine_whole) {
-    MarkerDetectionResult whole = Detect(grey);
-    whole.converted_from_colour = result.converted_from_colour;
-    whole.warnings.insert(whole.warnings.begin(), result.warnings.begin(), result.warnings.end());
-    result = std::move(whole);
+    // Only the regions that reach a window are measured: the windows sorted by rows, those a
+    // region's rows come within max_radius of are tested.
+    std::vector<int> by_y(count);
+    for (int w = 0; w < count; ++w) by_y[w] = w;
+    std::sort(by_y.begin(), by_y.end(),
+              [&](int a, int b) { return windows[a].y_px < windows[b].y_px; });
+    double max_radius = 0;
+    for (const SearchWindow& window : windows) max_radius = std::max(max_radius, window.radius_px);
+    MeasureWholeImage(grey, options_, s, result, [&](const PixelRect& b) {
+      auto it = std::lower_bound(by_y.begin(), by_y.end(), b.y0 - reach - max_radius,
+                                 [&](int w, double y) { return windows[w].y_px < y; });
+      for (; it != by_y.end() && windows[*it].y_px <= b.y1 - 1 + reach + max_radius; ++it) {
+        if (Reaches(b, reach, windows[*it])) return true;
+      }
+      return false;
+    });
+    std::sort(result.detections.begin(), result.detections.end(), SortedByRows);
     // The whole image's detections that a window holds, in their order (by rows): each window's
     // found among the detections of its rows.
     std::vector<MarkerDetection>& detections = result.detections;
@@ -1418,71 +1447,89 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
   for (int c = 0; c < count && !examine_whole; ++c) {
     if (members[c].empty()) continue;
     const PixelRect& bounds = cluster_bounds[c];
-    // Whether a region's box, grown by `reach`, comes within a member's disc: only such a region
-    // can hold a centroid inside one.
     const auto reaches_a_disc = [&](const PixelRect& b) {
-      return std::any_of(members[c].begin(), members[c].end(), [&](int w) {
-        const SearchWindow& window = windows[w];
-        const double dx =
-            std::max({b.x0 - reach - window.x_px, 0.0, window.x_px - (b.x1 - 1 + reach)});
-        const double dy =
-            std::max({b.y0 - reach - window.y_px, 0.0, window.y_px - (b.y1 - 1 + reach)});
-        return dx * dx + dy * dy <= window.radius_px * window.radius_px;
-      });
+      return std::any_of(members[c].begin(), members[c].end(),
+                         [&](int w) { return Reaches(b, reach, windows[w]); });
     };
-    PixelRect wanted = bounds;
-    PixelRect rect = Clip(wanted, width, height);
-    if (rect.empty()) continue;
-    while (true) {
+    // The cluster's rect first; a region it cuts that can reach a disc is followed in rects of
+    // its own around it, grown by kGrowStep on the sides where it is cut, until it is whole (at
+    // most max_growth beyond the cluster's rect). Every region that can hold a detection in a
+    // disc has a pixel in the cluster's rect (see `reach`), where it was whole or is followed:
+    // in a rect that follows a region, only that region is looked at (found by its first pixel,
+    // a pixel of its edges, which every rect holding it sets).
+    const PixelRect first = Clip(bounds, width, height);
+    if (first.empty()) continue;
+    const PixelRect limit = Clip({bounds.x0 - max_growth, bounds.y0 - max_growth,
+                                  bounds.x1 + max_growth, bounds.y1 + max_growth},
+                                 width, height);
+    struct Examined {
+      PixelRect rect;
+      int seed_x = -1, seed_y = -1;  // The followed region's pixel; -1: the cluster's rect.
+    };
+    std::vector<Examined> pending = {{first}};
+    while (!pending.empty() && !result.candidates_capped) {
+      const Examined examined = pending.back();
+      pending.pop_back();
+      const PixelRect& rect = examined.rect;
       ClosedEdgeMask(grey, rect, result.gradient_threshold, options_.close_gaps,
                      EdgeSideSign(options_), EdgeSideMargin(options_), s);
       FillAndLabel(grey, rect, width, height, options_.max_area_px, EdgeSideSign(options_), s);
-      PixelRect grown = wanted;
-      for (const Component& component : s.components) {
-        if (component.area > options_.max_area_px || component.encloses_large_hole) continue;
-        if (!component.cut_by_rect && component.area < options_.min_area_px) continue;
-        if (MeasurableWithin(component, rect, width, height, margin)) continue;
-        const PixelRect& b = component.bbox;
-        if (!reaches_a_disc(b)) continue;
-        if (b.x0 - margin < rect.x0 && rect.x0 > 0)
-          grown.x0 = std::max(wanted.x0 - kGrowStep, bounds.x0 - max_growth);
-        if (b.y0 - margin < rect.y0 && rect.y0 > 0)
-          grown.y0 = std::max(wanted.y0 - kGrowStep, bounds.y0 - max_growth);
-        if (b.x1 + margin > rect.x1 && rect.x1 < width)
-          grown.x1 = std::min(wanted.x1 + kGrowStep, bounds.x1 + max_growth);
-        if (b.y1 + margin > rect.y1 && rect.y1 < height)
-          grown.y1 = std::min(wanted.y1 + kGrowStep, bounds.y1 + max_growth);
-      }
-      const PixelRect grown_rect = Clip(grown, width, height);
-      if (grown_rect.x0 == rect.x0 && grown_rect.y0 == rect.y0 && grown_rect.x1 == rect.x1 &&
-          grown_rect.y1 == rect.y1)
-        break;
-      wanted = grown;
-      rect = grown_rect;
-    }
-    result.components += static_cast<int>(s.components.size());
-    for (int k = 0; k < static_cast<int>(s.components.size()); ++k) {
-      const Component& component = s.components[k];
-      if (component.area < options_.min_area_px || component.area > options_.max_area_px ||
-          component.encloses_large_hole)
-        continue;
-      if (!MeasurableWithin(component, rect, width, height, margin)) continue;
-      if (!reaches_a_disc(component.bbox)) continue;
-      auto [measured, first_time] = s.measured_regions.try_emplace(component.key);
-      if (first_time) {
-        if (result.candidates == options_.max_candidates) {
-          if (!result.candidates_capped) NoteCap(options_, result);
-          break;
+      result.components += static_cast<int>(s.components.size());
+      int followed = -1;
+      if (examined.seed_x >= 0) {
+        const int j = examined.seed_y - rect.y0;
+        for (int k = s.filled_row_begin[j]; k < s.filled_row_begin[j + 1]; ++k) {
+          if (rect.x0 + s.filled_runs[k].x0 <= examined.seed_x &&
+              examined.seed_x < rect.x0 + s.filled_runs[k].x1)
+            followed = s.run_component[k];
         }
-        ++result.candidates;
-        MeasureComponent(grey, rect, component, options_, s, measured->second);
+        if (followed < 0) continue;
       }
-      // A detection is named by its region's key and its place among the region's detections.
-      for (size_t d = 0; d < measured->second.size(); ++d) {
-        const MarkerDetection& detection = measured->second[d];
-        const int64_t key = component.key * detections_per_key + static_cast<int64_t>(d);
-        for (const int w : members[c]) {
-          if (Holds(windows[w], detection)) found.push_back({key, w, detection});
+      for (int k = 0; k < static_cast<int>(s.components.size()); ++k) {
+        if (followed >= 0 && k != followed) continue;
+        const Component& component = s.components[k];
+        if (component.area > options_.max_area_px || component.encloses_large_hole) continue;
+        const PixelRect& b = component.bbox;
+        if (!MeasurableWithin(component, rect, width, height, margin)) {
+          if (!component.cut_by_rect && component.area < options_.min_area_px) continue;
+          if (!reaches_a_disc(b)) continue;
+          // Grown by kGrowStep where it touches a side inside the image, else by the margin
+          // that its measurement needs.
+          const PixelRect around =
+              Clip({b.x0 == rect.x0 ? std::max(rect.x0 - kGrowStep, limit.x0) : b.x0 - margin,
+                    b.y0 == rect.y0 ? std::max(rect.y0 - kGrowStep, limit.y0) : b.y0 - margin,
+                    b.x1 == rect.x1 ? std::min(rect.x1 + kGrowStep, limit.x1) : b.x1 + margin,
+                    b.y1 == rect.y1 ? std::min(rect.y1 + kGrowStep, limit.y1) : b.y1 + margin},
+                   width, height);
+          // No further to grow on a side where it is cut: longer than the limit, not reported.
+          const bool grows = (b.x0 > rect.x0 || around.x0 < rect.x0 || rect.x0 == 0) &&
+                             (b.y0 > rect.y0 || around.y0 < rect.y0 || rect.y0 == 0) &&
+                             (b.x1 < rect.x1 || around.x1 > rect.x1 || rect.x1 == width) &&
+                             (b.y1 < rect.y1 || around.y1 > rect.y1 || rect.y1 == height);
+          if (grows) {
+            const Run& first_run = s.filled_runs[component.first_run];
+            pending.push_back(
+                {around, rect.x0 + first_run.x0, rect.y0 + s.run_row[component.first_run]});
+          }
+          continue;
+        }
+        if (component.area < options_.min_area_px || !reaches_a_disc(b)) continue;
+        auto [measured, first_time] = s.measured_regions.try_emplace(component.key);
+        if (first_time) {
+          if (result.candidates == options_.max_candidates) {
+            NoteCap(options_, result);
+            break;
+          }
+          ++result.candidates;
+          MeasureComponent(grey, rect, component, options_, s, measured->second);
+        }
+        // A detection is named by its region's key and its place among the region's detections.
+        for (size_t d = 0; d < measured->second.size(); ++d) {
+          const MarkerDetection& detection = measured->second[d];
+          const int64_t key = component.key * detections_per_key + static_cast<int64_t>(d);
+          for (const int w : members[c]) {
+            if (Holds(windows[w], detection)) found.push_back({key, w, detection});
+          }
         }
       }
     }
@@ -1507,7 +1554,11 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
     index_of_key.push_back({found[unique[d]].key, static_cast<int>(d)});
   }
   std::sort(index_of_key.begin(), index_of_key.end());
-  for (const Found& f : found) {
+  // Once per window, though a region whole in two of a cluster's rects was found in both.
+  for (size_t i = 0; i < order.size(); ++i) {
+    const Found& f = found[order[i]];
+    if (i > 0 && found[order[i - 1]].key == f.key && found[order[i - 1]].window == f.window)
+      continue;
     const auto it = std::lower_bound(index_of_key.begin(), index_of_key.end(),
                                      std::pair<int64_t, int>{f.key, -1});
     result.window_detections[f.window].push_back(it->second);

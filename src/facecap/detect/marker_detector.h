@@ -141,13 +141,12 @@ struct MarkerDetectorOptions {
 
   // Window mode with the fixed threshold: where the rects that the windows are examined in cover
   // more than this share of the image, the whole image is examined instead and its detections
-  // inside the windows kept (the same detections: see DetectInWindows). Labelling a rect costs
-  // more per pixel than the whole frame does (its rows are short, and a region cut by its border
-  // is followed beyond it): on the standard take, 40 windows of radius 12 px are examined in
-  // rects covering 15-20% of the image, at 0.15 of the OpenCV baseline against the full frame's
-  // 0.19, so that the two meet near 20%. The tracking stage's windows, around every marker of
-  // the face, cover more.
-  double window_full_frame_share = 0.2;
+  // inside the windows kept (the same detections: see DetectInWindows). The rects hold most of a
+  // face's edges (the windows' clusters span the face), so that they save less than the pixels
+  // they leave out: on the standard take's frames, 44 windows of radius 12, 20 and 30 px cost
+  // 287, 287 and 306 us in rects against 313, 313 and 323 us with the whole image examined, and
+  // the tracking stage ran at 870 frame-sets/s at 0.5 against 810 at 0.1.
+  double window_full_frame_share = 0.5;
 
   // At most this many candidates (regions within the area bounds) are measured per call, so that
   // an image of pure noise takes bounded time; the result says when the cap was reached.
@@ -206,13 +205,14 @@ class MarkerDetector {
   MarkerDetectionResult Detect(const cv::Mat& image);
 
   // Only inside `windows`. With the fixed threshold the detections are exactly the full-frame
-  // detections whose centroid lies inside a window (of regions that come within
-  // centroid_grow_px of the window's disc: every marker does). Windows whose squares overlap or
-  // nearly touch are examined together, in the bounding rect of their squares (a region cut by its
-  // border is re-examined in a larger area until it is whole), and every region is measured
-  // once; where those rects would cover more than window_full_frame_share of the image, the
-  // whole image is examined instead. Throws for a bad image or a window with a non-finite centre
-  // or a radius <= 0 (naming the window).
+  // detections whose centre lies inside a window (of regions that come within
+  // centroid_grow_px + 1 px of the window's disc: every marker does). Windows whose squares
+  // overlap or nearly touch are examined together, in the bounding rect of their squares; a
+  // region cut by its border is followed in a rect of its own around it until it is whole; every
+  // region is measured once. Where those rects would cover more than window_full_frame_share of
+  // the image, the whole image is labelled instead and only the regions that reach a window are
+  // measured. Throws for a bad image or a window with a non-finite centre or a radius <= 0
+  // (naming the window).
   MarkerDetectionResult DetectInWindows(const cv::Mat& image,
                                         const std::vector<SearchWindow>& windows);
 

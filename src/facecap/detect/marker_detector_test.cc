@@ -461,7 +461,9 @@ TEST(MarkerDetector, WindowModeEqualsFullFrameInsideTheWindows) {
       const MarkerDetectionResult windowed =
           windowed_detector.DetectInWindows(scene.image, windows);
       if (full_frame_share == 0.0) {
+        // The whole image labelled, and only the regions that reach a window measured.
         EXPECT_EQ(windowed.components, full.components) << "whole";
+        EXPECT_LT(windowed.candidates, full.candidates) << "whole";
       }
       ASSERT_EQ(windowed.window_detections.size(), windows.size());
       std::vector<MarkerDetection> expected;
@@ -519,10 +521,10 @@ TEST(MarkerDetector, WindowModeWithAutomaticThresholdFindsTheMarkers) {
   EXPECT_EQ(Measure(scene.markers, detector.Detect(scene.image).detections).found, 60);
 }
 
-// A window measures only the regions that can hold a centroid inside its disc: those whose box,
-// grown by centroid_grow_px, reaches the disc. A marker cut by the corner of the window's square
-// is neither followed beyond the square nor measured; one across the disc's rim is measured and,
-// its centroid outside, not listed.
+// A window measures only the regions that can hold a detection inside its disc: those whose box,
+// grown by centroid_grow_px and the rim fit's largest shift (1 px), reaches the disc. A marker cut
+// by the corner of the window's square is neither followed beyond the square nor measured; one
+// across the disc's rim is measured and, its centroid outside, not listed.
 TEST(MarkerDetector, WindowModeMeasuresOnlyTheRegionsThatCanReachTheDisc) {
   SyntheticImageOptions image_options;
   image_options.width = 200;
@@ -530,12 +532,11 @@ TEST(MarkerDetector, WindowModeMeasuresOnlyTheRegionsThatCanReachTheDisc) {
   const std::vector<SyntheticMarker> markers = {{100, 80}, {114.5, 65.5}, {100, 95}};
   const cv::Mat image = RenderSyntheticMarkers(image_options, markers);
   MarkerDetectorOptions options;
-  options.centroid_grow_px = 0;  // The window's square is then exactly what is examined first.
+  options.centroid_grow_px = 0;  // The window's square grown by 1 px is examined first.
   MarkerDetector detector(options);
   ASSERT_EQ(detector.Detect(image).detections.size(), 3u);
-  // Radius 12 at (100, 80), square [88, 112]: three pixels of marker 1 show in its corner
-  // (x >= 111, y <= 69), their box 15.6 px from the centre; marker 2's region starts 10.5 px
-  // below the centre.
+  // Radius 12 at (100, 80), square [87, 113]: a corner of marker 1 shows in its corner, its box
+  // grown by 1 px still beyond the disc; marker 2's region starts 10.5 px below the centre.
   const MarkerDetectionResult result = detector.DetectInWindows(image, {{100, 80, 12}});
   EXPECT_EQ(result.candidates, 2);
   ASSERT_EQ(result.detections.size(), 1u);

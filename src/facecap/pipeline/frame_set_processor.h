@@ -29,18 +29,8 @@
 namespace facecap {
 
 struct PipelineOptions {
-  // The detector's defaults are those measured on the standard take (README, issue 5), but for
-  // window_full_frame_share: the tracking stage's windows, one around every marker of the face,
-  // are examined in rects that cover 10-30% of an image (19% on average on the standard take)
-  // and regrow around the regions they cut more than a scene of scattered markers does, so that
-  // the rects cost more than the whole image from about a tenth of it on. `facecap bench`,
-  // single-threaded, in the same minutes: 430-460 frame-sets/s at 0.1 (detect 1800-1930 us a
-  // frame-set), 380-400 at the detector's 0.2 (2130-2170 us).
-  MarkerDetectorOptions detector = [] {
-    MarkerDetectorOptions options;
-    options.window_full_frame_share = 0.1;
-    return options;
-  }();
+  // The detector's defaults, those measured on the standard take (README, issue 5).
+  MarkerDetectorOptions detector;
   // Each camera's faint-and-weak rule (detect/faint_detections.h) set from its first whole
   // image, whose detections are then filtered by it too, unless `detector` gives one; false:
   // `detector` as given.
