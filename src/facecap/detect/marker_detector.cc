@@ -1240,6 +1240,52 @@ bool Reaches(const PixelRect& b, int reach, const SearchWindow& window) {
   return dx * dx + dy * dy <= window.radius_px * window.radius_px;
 }
 
+// Windows sorted by the rows of their centres: the windows that a region's box can reach are
+// among those whose centres' rows come within the largest radius of its rows, found by a binary
+// search instead of testing every window (the tracking stage's windows make one cluster of 40-60
+// over the face, and its rects 300-500 regions).
+class WindowsByRows {
+ public:
+  WindowsByRows(const std::vector<SearchWindow>& windows, const std::vector<int>& indices,
+                int reach)
+      : windows_(windows), reach_(reach) {
+    order_ = indices;
+    std::sort(order_.begin(), order_.end(),
+              [&](int a, int b) { return windows[a].y_px < windows[b].y_px; });
+    for (const int w : order_) {
+      rows_.push_back(windows[w].y_px);
+      max_radius_ = std::max(max_radius_, windows[w].radius_px);
+    }
+  }
+
+  // Whether the box, grown by `reach`, comes within one of the windows' discs.
+  bool Reached(const PixelRect& b) const {
+    const double top = b.y0 - reach_ - max_radius_, bottom = b.y1 - 1 + reach_ + max_radius_;
+    for (size_t k = std::lower_bound(rows_.begin(), rows_.end(), top) - rows_.begin();
+         k < rows_.size() && rows_[k] <= bottom; ++k) {
+      if (Reaches(b, reach_, windows_[order_[k]])) return true;
+    }
+    return false;
+  }
+
+  // Calls on_window(w) for each window w whose disc holds the detection's centre.
+  template <typename OnWindow>
+  void ForEachHolding(const MarkerDetection& detection, const OnWindow& on_window) const {
+    for (size_t k = std::lower_bound(rows_.begin(), rows_.end(), detection.y_px - max_radius_) -
+                    rows_.begin();
+         k < rows_.size() && rows_[k] <= detection.y_px + max_radius_; ++k) {
+      if (Holds(windows_[order_[k]], detection)) on_window(order_[k]);
+    }
+  }
+
+ private:
+  const std::vector<SearchWindow>& windows_;
+  int reach_;
+  std::vector<int> order_;
+  std::vector<double> rows_;  // windows_[order_[k]].y_px, ascending.
+  double max_radius_ = 0;
+};
+
 bool SortedByRows(const MarkerDetection& a, const MarkerDetection& b) {
   if (a.y_px != b.y_px) return a.y_px < b.y_px;
   return a.x_px < b.x_px;
@@ -1396,22 +1442,12 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
   const bool examine_whole = options_.threshold_mode == GradientThresholdMode::kFixed &&
                              covered > options_.window_full_frame_share * width * height;
   if (examine_whole) {
-    // Only the regions that reach a window are measured: the windows sorted by rows, those a
-    // region's rows come within max_radius of are tested.
-    std::vector<int> by_y(count);
-    for (int w = 0; w < count; ++w) by_y[w] = w;
-    std::sort(by_y.begin(), by_y.end(),
-              [&](int a, int b) { return windows[a].y_px < windows[b].y_px; });
-    double max_radius = 0;
-    for (const SearchWindow& window : windows) max_radius = std::max(max_radius, window.radius_px);
-    MeasureWholeImage(grey, options_, s, result, [&](const PixelRect& b) {
-      auto it = std::lower_bound(by_y.begin(), by_y.end(), b.y0 - reach - max_radius,
-                                 [&](int w, double y) { return windows[w].y_px < y; });
-      for (; it != by_y.end() && windows[*it].y_px <= b.y1 - 1 + reach + max_radius; ++it) {
-        if (Reaches(b, reach, windows[*it])) return true;
-      }
-      return false;
-    });
+    // Only the regions that reach a window are measured.
+    std::vector<int> all(count);
+    for (int w = 0; w < count; ++w) all[w] = w;
+    const WindowsByRows by_rows(windows, all, reach);
+    MeasureWholeImage(grey, options_, s, result,
+                      [&](const PixelRect& b) { return by_rows.Reached(b); });
     std::sort(result.detections.begin(), result.detections.end(), SortedByRows);
     // The whole image's detections that a window holds, in their order (by rows): each window's
     // found among the detections of its rows.
@@ -1447,10 +1483,8 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
   for (int c = 0; c < count && !examine_whole; ++c) {
     if (members[c].empty()) continue;
     const PixelRect& bounds = cluster_bounds[c];
-    const auto reaches_a_disc = [&](const PixelRect& b) {
-      return std::any_of(members[c].begin(), members[c].end(),
-                         [&](int w) { return Reaches(b, reach, windows[w]); });
-    };
+    const WindowsByRows by_rows(windows, members[c], reach);
+    const auto reaches_a_disc = [&](const PixelRect& b) { return by_rows.Reached(b); };
     // The cluster's rect first; a region it cuts that can reach a disc is followed in rects of
     // its own around it, grown by kGrowStep on the sides where it is cut, until it is whole (at
     // most max_growth beyond the cluster's rect). Every region that can hold a detection in a
@@ -1527,9 +1561,7 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
         for (size_t d = 0; d < measured->second.size(); ++d) {
           const MarkerDetection& detection = measured->second[d];
           const int64_t key = component.key * detections_per_key + static_cast<int64_t>(d);
-          for (const int w : members[c]) {
-            if (Holds(windows[w], detection)) found.push_back({key, w, detection});
-          }
+          by_rows.ForEachHolding(detection, [&](int w) { found.push_back({key, w, detection}); });
         }
       }
     }
