@@ -1,6 +1,7 @@
 #include "facecap/detect/marker_cores.h"
 
 #include <algorithm>
+#include <array>
 #include <climits>
 
 namespace facecap {
@@ -36,14 +37,31 @@ std::vector<std::vector<int>> MarkerCores(const std::vector<CorePixel>& pixels, 
   const auto cell = [&](const CorePixel& p) { return (p.y - y0 + 1) * gw + (p.x - x0 + 1); };
 
   // Brightest first; equal values in raster order, so that the cores depend on the pixels and
-  // not on the order they are given in.
+  // not on the order they are given in. The labelling gives a region's pixels in raster order,
+  // grey levels of 0-255: a counting sort by value (stable) is then that order, at a fraction of
+  // the comparison sort's cost; other input is sorted by comparison.
   s.order.resize(n);
-  for (int i = 0; i < n; ++i) s.order[i] = i;
-  std::sort(s.order.begin(), s.order.end(), [&](int a, int b) {
-    const CorePixel &p = pixels[a], &q = pixels[b];
-    if (p.value != q.value) return p.value > q.value;
-    return p.y != q.y ? p.y < q.y : p.x < q.x;
-  });
+  bool raster_grey = true;
+  for (int i = 0; i < n && raster_grey; ++i) {
+    const CorePixel& p = pixels[i];
+    raster_grey =
+        p.value >= 0 && p.value <= 255 &&
+        (i == 0 || p.y > pixels[i - 1].y || (p.y == pixels[i - 1].y && p.x > pixels[i - 1].x));
+  }
+  if (raster_grey) {
+    // By 256 - value, so that the brightest come first: each value's slots, filled from the end.
+    std::array<int, 257> start{};
+    for (const CorePixel& p : pixels) ++start[256 - p.value];
+    for (int k = 1; k < 257; ++k) start[k] += start[k - 1];
+    for (int i = n - 1; i >= 0; --i) s.order[--start[256 - pixels[i].value]] = i;
+  } else {
+    for (int i = 0; i < n; ++i) s.order[i] = i;
+    std::sort(s.order.begin(), s.order.end(), [&](int a, int b) {
+      const CorePixel &p = pixels[a], &q = pixels[b];
+      if (p.value != q.value) return p.value > q.value;
+      return p.y != q.y ? p.y < q.y : p.x < q.x;
+    });
+  }
   s.parent.resize(n);
   s.peak.resize(n);
   s.next.resize(n);

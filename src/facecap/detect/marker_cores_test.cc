@@ -60,7 +60,8 @@ TEST(MarkerCores, NoCoreWhereNothingStandsAboveTheRegion) {
 }
 
 TEST(MarkerCores, TheCoresDependOnThePixelsNotOnTheirOrder) {
-  // Two blurred discs side by side in 2-D, with plateaus of equal grey (ties).
+  // Two blurred discs side by side in 2-D, with plateaus of equal grey (ties); in raster order
+  // first (the counting sort), then shuffled (the comparison sort).
   std::vector<CorePixel> pixels;
   for (int y = 0; y < 12; ++y)
     for (int x = 0; x < 24; ++x) {
