@@ -11,18 +11,44 @@
 namespace facecap {
 namespace {
 
-// Residuals (projection minus observation) of every observation under a pose; nullopt when a
-// point falls behind its camera.
+// Residuals (projection minus observation) of every observation under a pose and, when
+// `jacobian` is given, their derivatives in the six step directions of Moved (rotation vector,
+// translation); nullopt when a point falls behind its camera. The Jacobian by the chain rule:
+// the step moves the point in the rig by d(turn q)/dw = -[q]x with q its rotated offset from
+// the object's origin, and by the translation itself; the camera turns that; the pinhole divides
+// by depth; Distort gives its own 2x2 Jacobian; the focal lengths scale it.
 std::optional<Eigen::VectorXd> Residuals(const Rig& rig,
                                          std::span<const RigidPoseObservation> observations,
-                                         const Rigid3& rig_from_object) {
+                                         const Rigid3& rig_from_object,
+                                         Eigen::MatrixXd* jacobian = nullptr) {
   Eigen::VectorXd residuals(2 * observations.size());
+  if (jacobian != nullptr) jacobian->resize(2 * observations.size(), 6);
   for (size_t n = 0; n < observations.size(); ++n) {
     const RigidPoseObservation& o = observations[n];
     const Camera& camera = rig.cameras[o.camera];
-    const Eigen::Vector3d in_cam = camera.cam_from_rig * (rig_from_object * o.point_in_object);
+    const Eigen::Vector3d turned = rig_from_object.rotation * o.point_in_object;
+    const Eigen::Vector3d in_cam = camera.cam_from_rig * (turned + rig_from_object.translation);
     if (in_cam.z() <= 0) return std::nullopt;
-    residuals.segment<2>(2 * n) = camera.ProjectFromCam(in_cam) - o.pixel;
+    const Eigen::Vector2d normalized = in_cam.head<2>() / in_cam.z();
+    Eigen::Matrix2d distort_jacobian;
+    const Eigen::Vector2d distorted =
+        camera.Distort(normalized, jacobian != nullptr ? &distort_jacobian : nullptr);
+    residuals.segment<2>(2 * n) = Eigen::Vector2d(camera.fx * distorted.x() + camera.cx,
+                                                  camera.fy * distorted.y() + camera.cy) -
+                                  o.pixel;
+    if (jacobian == nullptr) continue;
+    Eigen::Matrix<double, 2, 3> pinhole;
+    pinhole << 1 / in_cam.z(), 0, -normalized.x() / in_cam.z(),  //
+        0, 1 / in_cam.z(), -normalized.y() / in_cam.z();
+    const Eigen::Matrix<double, 2, 3> pixel_from_rig =
+        Eigen::Vector2d(camera.fx, camera.fy).asDiagonal() * distort_jacobian * pinhole *
+        camera.cam_from_rig.rotation;
+    Eigen::Matrix3d minus_cross;
+    minus_cross << 0, turned.z(), -turned.y(),  //
+        -turned.z(), 0, turned.x(),             //
+        turned.y(), -turned.x(), 0;
+    jacobian->block<2, 3>(2 * n, 0) = pixel_from_rig * minus_cross;
+    jacobian->block<2, 3>(2 * n, 3) = pixel_from_rig;
   }
   return residuals;
 }
@@ -50,28 +76,15 @@ RigidPoseRefinement RefineRigidPose(const Rig& rig,
   result.rig_from_object = rig_from_object;
   const int count = static_cast<int>(observations.size());
   if (count < 3) return result;
-  std::optional<Eigen::VectorXd> residuals = Residuals(rig, observations, rig_from_object);
+  Eigen::MatrixXd jacobian;
+  std::optional<Eigen::VectorXd> residuals =
+      Residuals(rig, observations, rig_from_object, &jacobian);
   if (!residuals) return result;
 
-  Eigen::MatrixXd jacobian(2 * count, 6);
   std::vector<double> norms(count), weights(count);
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     for (int n = 0; n < count; ++n) norms[n] = residuals->segment<2>(2 * n).norm();
     CauchyWeights(norms, options.noise_px, 1.0, weights);
-    // The Jacobian by central differences of each residual in the six step directions: the
-    // projection with OpenCV's distortion has no short closed-form derivative.
-    for (int k = 0; k < 6; ++k) {
-      Eigen::Matrix<double, 6, 1> step = Eigen::Matrix<double, 6, 1>::Zero();
-      const double h = k < 3 ? 1e-6 : 1e-3;
-      step(k) = h;
-      const std::optional<Eigen::VectorXd> plus =
-          Residuals(rig, observations, Moved(result.rig_from_object, step));
-      step(k) = -h;
-      const std::optional<Eigen::VectorXd> minus =
-          Residuals(rig, observations, Moved(result.rig_from_object, step));
-      if (!plus || !minus) return result;
-      jacobian.col(k) = (*plus - *minus) / (2 * h);
-    }
     Eigen::Matrix<double, 6, 6> normal = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> gradient = Eigen::Matrix<double, 6, 1>::Zero();
     for (int n = 0; n < count; ++n) {
@@ -84,10 +97,13 @@ RigidPoseRefinement RefineRigidPose(const Rig& rig,
     const Eigen::Matrix<double, 6, 1> step = -solver.solve(gradient);
     if (!step.allFinite()) return result;
     const Rigid3 moved = Moved(result.rig_from_object, step);
-    const std::optional<Eigen::VectorXd> moved_residuals = Residuals(rig, observations, moved);
+    Eigen::MatrixXd moved_jacobian;
+    const std::optional<Eigen::VectorXd> moved_residuals =
+        Residuals(rig, observations, moved, &moved_jacobian);
     if (!moved_residuals) return result;
     result.rig_from_object = moved;
     residuals = moved_residuals;
+    jacobian.swap(moved_jacobian);
     result.iterations = iteration + 1;
     if (step.head<3>().norm() + 1e-3 * step.tail<3>().norm() < options.step_tolerance) break;
   }

@@ -53,6 +53,8 @@ TEST(RigidPoseRefinement, ConvergesToTheExactPoseWithoutNoise) {
   EXPECT_LT(RotationErrorDeg(refined.rig_from_object, truth), 1e-6);
   EXPECT_LT((refined.rig_from_object.translation - truth.translation).norm(), 1e-5);
   EXPECT_LT(refined.rms_px, 1e-6);
+  // Gauss-Newton with the exact Jacobian converges quadratically: to 1e-9 in 4 steps here.
+  EXPECT_LE(refined.iterations, 5) << "iterations";
 }
 
 // 0.15 px of noise and one observation 6 px off (a blob merged with a neighbour): the Cauchy
