@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -49,8 +50,24 @@ struct RayDirections {
   }
 };
 
-bool Inside(const cv::Mat& grey, double x, double y) {
-  return x >= 0 && y >= 0 && x <= grey.cols - 1.001 && y <= grey.rows - 1.001;
+// Where a sample's bilinear read stays inside the image: [0, cols - 1.001] x [0, rows - 1.001].
+struct ReadableArea {
+  double max_x, max_y;
+  explicit ReadableArea(const cv::Mat& grey) : max_x(grey.cols - 1.001), max_y(grey.rows - 1.001) {}
+  bool Inside(double x, double y) const { return x >= 0 && y >= 0 && x <= max_x && y <= max_y; }
+};
+
+// The rim's distance along each ray, d^T (4 M)^-1 d = 1 for the ray's direction d and the inverse
+// moments (iuu, iuv, ivv) / 4: a loop of its own, without branches, that the compiler runs on
+// several rays at a time (the same values, square roots and divisions being exact in any
+// width); compiled like BilinearGreysInside.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void RimRadii(const double* dx, const double* dy, double iuu, double iuv, double ivv,
+              double* radii) {
+  for (int k = 0; k < kRimRays; ++k)
+    radii[k] = 1 / std::sqrt(iuu * dx[k] * dx[k] + 2 * iuv * dx[k] * dy[k] + ivv * dy[k] * dy[k]);
 }
 
 // BilinearGrey (bilinear_grey.h) at n positions that lie in [0, cols - 1) x [0, rows - 1),
@@ -172,17 +189,20 @@ bool FitRimEllipseCentre(const cv::Mat& grey, const CentroidMoments& start, Mark
   // Per ray, its kRimSamples samples and then the skin beyond them.
   constexpr int kReadsPerRay = kRimSamples + 1;
   std::array<double, kRimRays * kReadsPerRay> xs, ys, reads;
+  std::array<double, kRimRays> radii;
+  RimRadii(directions.dx.data(), directions.dy.data(), iuu, iuv, ivv, radii.data());
+  const ReadableArea readable(grey);
   int ray_count = 0;
   for (int k = 0; k < kRimRays; ++k) {
     Ray& ray = rays[ray_count];
     ray.dx = directions.dx[k];
     ray.dy = directions.dy[k];
     const double dx = ray.dx, dy = ray.dy;
-    const double radius = 1 / std::sqrt(iuu * dx * dx + 2 * iuv * dx * dy + ivv * dy * dy);
+    const double radius = radii[k];
     ray.t_begin = std::max(0.0, radius - 0.5 * (kRimSamples - 1) * kSampleStepPx);
     const double t_out = radius + kOutsideRimPx;
-    if (!Inside(grey, start.x_px + ray.t_begin * dx, start.y_px + ray.t_begin * dy) ||
-        !Inside(grey, start.x_px + t_out * dx, start.y_px + t_out * dy))
+    if (!readable.Inside(start.x_px + ray.t_begin * dx, start.y_px + ray.t_begin * dy) ||
+        !readable.Inside(start.x_px + t_out * dx, start.y_px + t_out * dy))
       continue;
     double* x = xs.data() + ray_count * kReadsPerRay;
     double* y = ys.data() + ray_count * kReadsPerRay;
@@ -206,9 +226,13 @@ bool FitRimEllipseCentre(const cv::Mat& grey, const CentroidMoments& start, Mark
   const auto crossing = [&](const Ray& ray, double skin) {
     if (inner - skin < kMinRimStep) return -1.0;
     const double level = 0.5 * (inner + skin);
-    int i = 1;
-    while (i < kRimSamples && !(ray.samples[i] < level && ray.samples[i - 1] >= level)) ++i;
-    if (i == kRimSamples) return -1.0;
+    // The first sample below the level after one at or above it: the comparisons of every pair
+    // at once, as bits, rather than a loop whose exit the branch predictor cannot learn.
+    unsigned down = 0;
+    for (int k = 1; k < kRimSamples; ++k)
+      down |= static_cast<unsigned>(ray.samples[k] < level && ray.samples[k - 1] >= level) << k;
+    if (down == 0) return -1.0;
+    const int i = std::countr_zero(down);
     return ray.t_begin +
            (i - 1 + (ray.samples[i - 1] - level) / (ray.samples[i - 1] - ray.samples[i])) *
                kSampleStepPx;
@@ -224,7 +248,7 @@ bool FitRimEllipseCentre(const cv::Mat& grey, const CentroidMoments& start, Mark
     const double first = crossing(ray, ray.skin);
     const double x = start.x_px + (first + kSkinBeyondRimPx) * ray.dx;
     const double y = start.y_px + (first + kSkinBeyondRimPx) * ray.dy;
-    if (first < 0 || !Inside(grey, x, y)) continue;
+    if (first < 0 || !readable.Inside(x, y)) continue;
     xs[beyond_count] = x;
     ys[beyond_count] = y;
     beyond_ray[beyond_count++] = r;
