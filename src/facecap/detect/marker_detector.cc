@@ -1360,8 +1360,8 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
   const cv::Mat& grey = GreyOf(image, s, result);
   const int width = grey.cols, height = grey.rows;
   const int margin = MeasureMargin(options_);
-  // A region cut by a window's rect is re-examined in a rect grown by kGrowStep on the cut sides,
-  // up to max_growth beyond the first rect; a region longer than that is not reported.
+  // A region cut by a window's rect is followed in rects grown by kGrowStep on the cut sides, up
+  // to max_growth beyond the first rect; a region longer than that is not reported.
   constexpr int kGrowStep = 8;
   const int max_growth =
       2 * static_cast<int>(std::ceil(std::sqrt(static_cast<double>(options_.max_area_px))));
@@ -1489,8 +1489,8 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
     // its own around it, grown by kGrowStep on the sides where it is cut, until it is whole (at
     // most max_growth beyond the cluster's rect). Every region that can hold a detection in a
     // disc has a pixel in the cluster's rect (see `reach`), where it was whole or is followed:
-    // in a rect that follows a region, only that region is looked at (found by its first pixel,
-    // a pixel of its edges, which every rect holding it sets).
+    // in a rect that follows a region, only that region is looked at (found by a pixel of its
+    // edges, which every rect holding it sets).
     const PixelRect first = Clip(bounds, width, height);
     if (first.empty()) continue;
     const PixelRect limit = Clip({bounds.x0 - max_growth, bounds.y0 - max_growth,
@@ -1517,7 +1517,7 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
               examined.seed_x < rect.x0 + s.filled_runs[k].x1)
             followed = s.run_component[k];
         }
-        if (followed < 0) continue;
+        if (followed < 0) continue;  // Not met: an edge pixel is set in every rect holding it.
       }
       for (int k = 0; k < static_cast<int>(s.components.size()); ++k) {
         if (followed >= 0 && k != followed) continue;
@@ -1541,9 +1541,17 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
                              (b.x1 < rect.x1 || around.x1 > rect.x1 || rect.x1 == width) &&
                              (b.y1 < rect.y1 || around.y1 > rect.y1 || rect.y1 == height);
           if (grows) {
-            const Run& first_run = s.filled_runs[component.first_run];
-            pending.push_back(
-                {around, rect.x0 + first_run.x0, rect.y0 + s.run_row[component.first_run]});
+            // The seed: the first pixel of an edge run of its first row (a filled run may start
+            // with a filled hole, which a larger rect may not fill).
+            const int j = s.run_row[component.first_run];
+            int seed_x = s.filled_runs[component.first_run].x0;
+            for (int f = s.fg_row_begin[j]; f < s.fg_row_begin[j + 1]; ++f) {
+              if (s.fg_to_filled[f] == component.first_run) {
+                seed_x = s.fg_runs[f].x0;
+                break;
+              }
+            }
+            pending.push_back({around, rect.x0 + seed_x, rect.y0 + j});
           }
           continue;
         }
