@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <string>
 #include <unordered_map>
@@ -1444,43 +1445,29 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
   if (examine_whole) {
     // Only the regions that reach a window are measured.
     std::vector<int> all(count);
-    for (int w = 0; w < count; ++w) all[w] = w;
+    std::iota(all.begin(), all.end(), 0);
     const WindowsByRows by_rows(windows, all, reach);
     MeasureWholeImage(grey, options_, s, result,
                       [&](const PixelRect& b) { return by_rows.Reached(b); });
     std::sort(result.detections.begin(), result.detections.end(), SortedByRows);
-    // The whole image's detections that a window holds, in their order (by rows): each window's
-    // found among the detections of its rows.
+    // The whole image's detections that a window holds, in their order (by rows).
     std::vector<MarkerDetection>& detections = result.detections;
     result.window_detections.assign(windows.size(), {});
-    std::vector<int> kept(detections.size(), -1);
-    for (int w = 0; w < count; ++w) {
-      const SearchWindow& window = windows[w];
-      auto it = std::lower_bound(
-          detections.begin(), detections.end(), window.y_px - window.radius_px,
-          [](const MarkerDetection& detection, double y) { return detection.y_px < y; });
-      for (; it != detections.end() && it->y_px <= window.y_px + window.radius_px; ++it) {
-        if (!Holds(window, *it)) continue;
-        const int d = static_cast<int>(it - detections.begin());
-        kept[d] = 1;
-        result.window_detections[w].push_back(d);
-      }
-    }
-    int next = 0;
+    int kept = 0;
     for (size_t d = 0; d < detections.size(); ++d) {
-      if (kept[d] < 0) continue;
-      kept[d] = next;
-      detections[next++] = detections[d];
+      bool held = false;
+      by_rows.ForEachHolding(detections[d], [&](int w) {
+        result.window_detections[w].push_back(kept);
+        held = true;
+      });
+      if (held) detections[kept++] = detections[d];
     }
-    detections.resize(next);
-    for (std::vector<int>& list : result.window_detections) {
-      for (int& d : list) d = kept[d];
-    }
+    detections.resize(kept);
     SortNearestFirst(windows, result);
     return result;
   }
   result.window_detections.assign(windows.size(), {});
-  for (int c = 0; c < count && !examine_whole; ++c) {
+  for (int c = 0; c < count; ++c) {
     if (members[c].empty()) continue;
     const PixelRect& bounds = cluster_bounds[c];
     const WindowsByRows by_rows(windows, members[c], reach);
@@ -1519,8 +1506,9 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
         }
         if (followed < 0) continue;  // Not met: an edge pixel is set in every rect holding it.
       }
-      for (int k = 0; k < static_cast<int>(s.components.size()); ++k) {
-        if (followed >= 0 && k != followed) continue;
+      const int k_begin = followed >= 0 ? followed : 0;
+      const int k_end = followed >= 0 ? followed + 1 : static_cast<int>(s.components.size());
+      for (int k = k_begin; k < k_end; ++k) {
         const Component& component = s.components[k];
         if (component.area > options_.max_area_px || component.encloses_large_hole) continue;
         const PixelRect& b = component.bbox;
