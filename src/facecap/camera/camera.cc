@@ -71,8 +71,19 @@ Eigen::Vector2d Camera::Undistort(const Eigen::Vector2d& distorted_normalized,
   return estimate;
 }
 
-Eigen::Vector2d Camera::ProjectFromCam(const Eigen::Vector3d& point_in_cam) const {
-  const Eigen::Vector2d distorted = Distort(point_in_cam.head<2>() / point_in_cam.z());
+Eigen::Vector2d Camera::ProjectFromCam(const Eigen::Vector3d& point_in_cam,
+                                       Eigen::Matrix<double, 2, 3>* jacobian) const {
+  const Eigen::Vector2d normalized = point_in_cam.head<2>() / point_in_cam.z();
+  Eigen::Matrix2d distort_jacobian;
+  const Eigen::Vector2d distorted =
+      Distort(normalized, jacobian != nullptr ? &distort_jacobian : nullptr);
+  if (jacobian != nullptr) {
+    const double inverse_depth = 1 / point_in_cam.z();
+    Eigen::Matrix<double, 2, 3> pinhole;
+    pinhole << inverse_depth, 0, -normalized.x() * inverse_depth,  //
+        0, inverse_depth, -normalized.y() * inverse_depth;
+    *jacobian = Eigen::Vector2d(fx, fy).asDiagonal() * distort_jacobian * pinhole;
+  }
   return Eigen::Vector2d(fx * distorted.x() + cx, fy * distorted.y() + cy);
 }
 

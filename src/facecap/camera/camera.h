@@ -52,8 +52,10 @@ struct Camera {
   Eigen::Vector2d Undistort(const Eigen::Vector2d& distorted_normalized,
                             Eigen::Matrix2d* jacobian_at_result = nullptr) const;
 
-  // Point in this camera's frame (z > 0) -> distorted pixel.
-  Eigen::Vector2d ProjectFromCam(const Eigen::Vector3d& point_in_cam) const;
+  // Point in this camera's frame (z > 0) -> distorted pixel, and its 2x3 Jacobian with respect
+  // to the point when asked (the pinhole's, then Distort's, scaled by the focal lengths).
+  Eigen::Vector2d ProjectFromCam(const Eigen::Vector3d& point_in_cam,
+                                 Eigen::Matrix<double, 2, 3>* jacobian = nullptr) const;
   // Point in the rig frame -> distorted pixel; nullopt when the point is not in front of the
   // camera.
   std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& point_in_rig) const;

@@ -115,6 +115,21 @@ TEST(Camera, DistortionJacobianMatchesFiniteDifferences) {
   }
 }
 
+TEST(Camera, ProjectionJacobianMatchesFiniteDifferences) {
+  const Camera camera = StronglyDistortedCamera();
+  const Eigen::Vector3d at(120.0, -85.0, 600.0);  // mm, towards a corner of the image.
+  Eigen::Matrix<double, 2, 3> analytic;
+  const Eigen::Vector2d pixel = camera.ProjectFromCam(at, &analytic);
+  EXPECT_EQ(pixel, camera.ProjectFromCam(at));
+  constexpr double h = 1e-4;  // mm
+  for (int axis = 0; axis < 3; ++axis) {
+    const Eigen::Vector3d step = h * Eigen::Vector3d::Unit(axis);
+    const Eigen::Vector2d numeric =
+        (camera.ProjectFromCam(at + step) - camera.ProjectFromCam(at - step)) / (2 * h);
+    EXPECT_LT((analytic.col(axis) - numeric).norm(), 1e-6) << "axis " << axis;
+  }
+}
+
 TEST(Camera, PointsBehindTheCameraDoNotProject) {
   const Camera camera = StronglyDistortedCamera();
   const Eigen::Vector3d behind = camera.cam_from_rig.Inverse() * Eigen::Vector3d(0, 0, -100);

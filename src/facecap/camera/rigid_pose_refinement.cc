@@ -15,8 +15,8 @@ namespace {
 // `jacobian` is given, their derivatives in the six step directions of Moved (rotation vector,
 // translation); nullopt when a point falls behind its camera. The Jacobian by the chain rule:
 // the step moves the point in the rig by d(turn q)/dw = -[q]x with q its rotated offset from
-// the object's origin, and by the translation itself; the camera turns that; the pinhole divides
-// by depth; Distort gives its own 2x2 Jacobian; the focal lengths scale it.
+// the object's origin, and by the translation itself; the camera turns that and projects it
+// (Camera::ProjectFromCam's Jacobian).
 std::optional<Eigen::VectorXd> Residuals(const Rig& rig,
                                          std::span<const RigidPoseObservation> observations,
                                          const Rigid3& rig_from_object,
@@ -29,20 +29,12 @@ std::optional<Eigen::VectorXd> Residuals(const Rig& rig,
     const Eigen::Vector3d turned = rig_from_object.rotation * o.point_in_object;
     const Eigen::Vector3d in_cam = camera.cam_from_rig * (turned + rig_from_object.translation);
     if (in_cam.z() <= 0) return std::nullopt;
-    const Eigen::Vector2d normalized = in_cam.head<2>() / in_cam.z();
-    Eigen::Matrix2d distort_jacobian;
-    const Eigen::Vector2d distorted =
-        camera.Distort(normalized, jacobian != nullptr ? &distort_jacobian : nullptr);
-    residuals.segment<2>(2 * n) = Eigen::Vector2d(camera.fx * distorted.x() + camera.cx,
-                                                  camera.fy * distorted.y() + camera.cy) -
-                                  o.pixel;
+    Eigen::Matrix<double, 2, 3> pixel_from_cam;
+    residuals.segment<2>(2 * n) =
+        camera.ProjectFromCam(in_cam, jacobian != nullptr ? &pixel_from_cam : nullptr) - o.pixel;
     if (jacobian == nullptr) continue;
-    Eigen::Matrix<double, 2, 3> pinhole;
-    pinhole << 1 / in_cam.z(), 0, -normalized.x() / in_cam.z(),  //
-        0, 1 / in_cam.z(), -normalized.y() / in_cam.z();
     const Eigen::Matrix<double, 2, 3> pixel_from_rig =
-        Eigen::Vector2d(camera.fx, camera.fy).asDiagonal() * distort_jacobian * pinhole *
-        camera.cam_from_rig.rotation;
+        pixel_from_cam * camera.cam_from_rig.rotation;
     Eigen::Matrix3d minus_cross;
     minus_cross << 0, turned.z(), -turned.y(),  //
         -turned.z(), 0, turned.x(),             //
@@ -81,6 +73,7 @@ RigidPoseRefinement RefineRigidPose(const Rig& rig,
       Residuals(rig, observations, rig_from_object, &jacobian);
   if (!residuals) return result;
 
+  Eigen::MatrixXd moved_jacobian;  // Swapped with `jacobian` when a step is taken.
   std::vector<double> norms(count), weights(count);
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     for (int n = 0; n < count; ++n) norms[n] = residuals->segment<2>(2 * n).norm();
@@ -97,7 +90,6 @@ RigidPoseRefinement RefineRigidPose(const Rig& rig,
     const Eigen::Matrix<double, 6, 1> step = -solver.solve(gradient);
     if (!step.allFinite()) return result;
     const Rigid3 moved = Moved(result.rig_from_object, step);
-    Eigen::MatrixXd moved_jacobian;
     const std::optional<Eigen::VectorXd> moved_residuals =
         Residuals(rig, observations, moved, &moved_jacobian);
     if (!moved_residuals) return result;
