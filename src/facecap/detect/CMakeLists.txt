@@ -1,4 +1,4 @@
-facecap_library(detect SOURCES marker_detector.cc marker_cores.cc rim_ellipse_fit.cc edge_bits_avx2.cc faint_detections.cc take_marker_detector.cc
+facecap_library(detect SOURCES marker_detector.cc marker_cores.cc measured_regions.cc rim_ellipse_fit.cc edge_bits_avx2.cc faint_detections.cc take_marker_detector.cc
                         synthetic_markers.cc detection_accuracy.cc
                 DEPS facecap_util Eigen3::Eigen opencv_core opencv_imgproc)
 

@@ -7,13 +7,14 @@
 #include <limits>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
+#include <span>
 #include <string>
-#include <unordered_map>
 
 #include "facecap/detect/bilinear_grey.h"
 #include "facecap/detect/edge_bits_avx2.h"
 #include "facecap/detect/faint_detections.h"
 #include "facecap/detect/marker_cores.h"
+#include "facecap/detect/measured_regions.h"
 #include "facecap/detect/rim_ellipse_fit.h"
 #include "facecap/util/error.h"
 
@@ -213,7 +214,7 @@ struct MarkerDetector::Scratch {
   std::vector<int> bg_parent, bg_area, fg_parent, run_component;
   // Per filled run: its row in the rect, and the next run of its component (-1: the last).
   std::vector<int> run_row, next_run;
-  std::vector<uint8_t> bg_touches, bg_touches_any, bg_hole;
+  std::vector<uint8_t> bg_sides, bg_hole;
   std::vector<int> fg_to_filled, bg_sole_component;
   std::vector<int> hole_slot;
   std::vector<HoleSums> hole_sums;
@@ -231,7 +232,7 @@ struct MarkerDetector::Scratch {
   std::vector<CorePixel> core_pixels;
   MarkerCoresScratch marker_cores;
   // Window mode: what every region measured in this call holds, by key.
-  std::unordered_map<int64_t, std::vector<MarkerDetection>> measured_regions;
+  MeasuredRegions measured_regions;
 };
 
 namespace {
@@ -436,7 +437,7 @@ T* EnsureSize(std::vector<T>& values, size_t count) {
 
 // The holes of a bit-row mask over `rect` (s.stride words a row): its background runs
 // (s.bg_runs, s.bg_row_begin), their regions (4-connected; s.bg_parent, each run's root, and at
-// the root s.bg_area and s.bg_touches_any) and whether each run lies in a hole (s.bg_hole), a
+// the root s.bg_area and s.bg_sides) and whether each run lies in a hole (s.bg_hole), a
 // region that touches no side of the rect lying inside the image and holds at most max_area_px
 // pixels; also the mask's own runs (s.fg_runs, s.fg_row_begin). The counts are the row-begin
 // arrays' last entries. Run-length throughout: the work grows with the number of runs, not of
@@ -444,41 +445,26 @@ T* EnsureSize(std::vector<T>& values, size_t count) {
 void FindHoles(const std::vector<uint64_t>& mask, const PixelRect& rect, int image_width,
                int image_height, int max_area_px, MarkerDetector::Scratch& s) {
   const int w = rect.width(), h = rect.height();
+  const int words = (w + 63) >> 6;
   const bool left_inside = rect.x0 > 0, right_inside = rect.x1 < image_width;
   const bool top_inside = rect.y0 > 0, bottom_inside = rect.y1 < image_height;
-  s.fg_row_begin.resize(h + 1);
-  s.bg_row_begin.resize(h + 1);
-  int* fg_row_begin = s.fg_row_begin.data();
-  int* bg_row_begin = s.bg_row_begin.data();
 
   // The runs of each row: a run starts or ends where a bit differs from the one before it (the
   // set bits of row ^ (row << 1)); the background runs are the gaps before, between and after
   // the foreground runs (n + 1 per row, some empty: an empty run is a region of its own, of no
-  // area). Each background run starts as its own region, its area and sides at itself.
+  // area).
+  s.fg_row_begin.resize(h + 1);
+  s.bg_row_begin.resize(h + 1);
+  int* fg_row_begin = s.fg_row_begin.data();
+  int* bg_row_begin = s.bg_row_begin.data();
   const int row_capacity = w / 2 + 2;
   int fg_count = 0, bg_count = 0;
   for (int j = 0; j < h; ++j) {
     Run* fg = EnsureSize(s.fg_runs, fg_count + row_capacity);
     Run* bg = EnsureSize(s.bg_runs, bg_count + row_capacity);
-    int* parent = EnsureSize(s.bg_parent, bg_count + row_capacity);
-    int* area = EnsureSize(s.bg_area, bg_count + row_capacity);
-    uint8_t* touches = EnsureSize(s.bg_touches, bg_count + row_capacity);
-    uint8_t* touches_any = EnsureSize(s.bg_touches_any, bg_count + row_capacity);
     fg_row_begin[j] = fg_count;
     bg_row_begin[j] = bg_count;
-    const bool row_touches = (j == 0 && top_inside) || (j == h - 1 && bottom_inside);
-    const bool row_edge = j == 0 || j == h - 1;
-    const auto add_background = [&](int x0, int x1) {
-      bg[bg_count] = {x0, x1};
-      parent[bg_count] = bg_count;
-      area[bg_count] = x1 - x0;
-      const bool first = x0 == 0, last = x1 == w;
-      touches[bg_count] = row_touches | (first & left_inside) | (last & right_inside);
-      touches_any[bg_count] = row_edge | first | last;
-      ++bg_count;
-    };
     const uint64_t* row = mask.data() + static_cast<size_t>(j) * s.stride;
-    const int words = (w + 63) >> 6;
     uint64_t carry = 0;  // The last bit of the word before.
     int start = 0, gap_start = 0;
     bool inside = false;
@@ -493,7 +479,7 @@ void FindHoles(const std::vector<uint64_t>& mask, const PixelRect& rect, int ima
           fg[fg_count++] = {start, x};
           gap_start = x;
         } else {
-          add_background(gap_start, x);
+          bg[bg_count++] = {gap_start, x};
           start = x;
         }
         inside = !inside;
@@ -503,52 +489,72 @@ void FindHoles(const std::vector<uint64_t>& mask, const PixelRect& rect, int ima
       fg[fg_count++] = {start, w};
       gap_start = w;
     }
-    add_background(gap_start, w);
+    bg[bg_count++] = {gap_start, w};
   }
   fg_row_begin[h] = fg_count;
   bg_row_begin[h] = bg_count;
+  const Run* bg = s.bg_runs.data();
+  int* parent = EnsureSize(s.bg_parent, bg_count);
+  int* area = EnsureSize(s.bg_area, bg_count);
+  // Per region, at its root: bit 0, it touches a side of the rect that lies inside the image;
+  // bit 1, any side of the rect.
+  uint8_t* sides = EnsureSize(s.bg_sides, bg_count);
 
   // Overlapping runs of consecutive rows join, a region's area and sides gathering at its root
-  // (the smaller: labels follow raster order). A run's first overlap above joins it to that
-  // region directly; the runs above that it overlaps further are the next ones, up to its end.
-  // The last run of a row ends at the row's end, so that the scans above stop within the row.
-  int* parent = s.bg_parent.data();
-  int* area = s.bg_area.data();
-  uint8_t* touches = s.bg_touches.data();
-  uint8_t* touches_any = s.bg_touches_any.data();
-  const Run* runs = s.bg_runs.data();
-  const auto join = [&](int root, int b) {
-    parent[b] = root;
-    area[root] += area[b];
-    touches[root] |= touches[b];
-    touches_any[root] |= touches_any[b];
+  // (the smaller index: labels follow raster order, and a run's parent never follows it). A
+  // run's first overlap above gives it its region; the runs above that it overlaps further are
+  // the next ones, up to its end. The last run of a row ends at the row's end, so that the scans
+  // above stop within the row.
+  const auto sides_of = [&](const Run& run, bool top_or_bottom, bool first_or_last_row) {
+    const bool first = run.x0 == 0, last = run.x1 == w;
+    return static_cast<uint8_t>((top_or_bottom | (first & left_inside) | (last & right_inside)) |
+                                (first_or_last_row | first | last) << 1);
   };
+  for (int b = bg_row_begin[0]; b < bg_row_begin[1]; ++b) {
+    parent[b] = b;
+    area[b] = bg[b].x1 - bg[b].x0;
+    sides[b] = sides_of(bg[b], top_inside, true);
+  }
   for (int j = 1; j < h; ++j) {
+    const bool last_row = j == h - 1;
+    const bool row_touches = last_row && bottom_inside;
     int a = bg_row_begin[j - 1];
     for (int b = bg_row_begin[j]; b < bg_row_begin[j + 1]; ++b) {
-      const Run rb = runs[b];
-      if (rb.x1 <= rb.x0) continue;  // Empty: a region of its own.
-      while (runs[a].x1 <= rb.x0) ++a;
-      if (runs[a].x0 >= rb.x1) continue;  // Under a foreground run: nothing above.
-      join(FindRoot(parent, a), b);
-      while (runs[a].x1 < rb.x1) {
-        ++a;
-        if (runs[a].x0 >= rb.x1) break;
-        const int root_a = FindRoot(parent, a), root_b = FindRoot(parent, b);
-        if (root_a < root_b) {
-          join(root_a, root_b);
-        } else if (root_b < root_a) {
-          join(root_b, root_a);
+      const Run rb = bg[b];
+      const uint8_t run_sides = sides_of(rb, row_touches, last_row);
+      const int length = rb.x1 - rb.x0;
+      if (length > 0) {
+        while (bg[a].x1 <= rb.x0) ++a;
+        if (bg[a].x0 < rb.x1) {
+          int root = FindRoot(parent, a);
+          parent[b] = root;
+          area[root] += length;
+          sides[root] |= run_sides;
+          while (bg[a].x1 < rb.x1 && bg[a + 1].x0 < rb.x1) {
+            const int other = FindRoot(parent, ++a);
+            if (other == root) continue;
+            const int low = std::min(root, other), high = std::max(root, other);
+            parent[high] = low;
+            area[low] += area[high];
+            sides[low] |= sides[high];
+            root = low;
+          }
+          parent[b] = root;
+          continue;
         }
       }
+      parent[b] = b;  // Empty, or under a foreground run: a region of its own so far.
+      area[b] = length;
+      sides[b] = run_sides;
     }
   }
-  // Every run points at its root from here on: later passes read s.bg_parent directly.
+  // Every run points at its root from here on: later passes read s.bg_parent directly. A run's
+  // parent precedes it, and already points at its root.
   uint8_t* hole = EnsureSize(s.bg_hole, bg_count);
   for (int k = 0; k < bg_count; ++k) {
-    const int root = FindRoot(parent, k);
+    const int root = parent[parent[k]];
     parent[k] = root;
-    hole[k] = runs[k].x1 > runs[k].x0 && touches[root] == 0 && area[root] <= max_area_px;
+    hole[k] = bg[k].x1 > bg[k].x0 && (sides[root] & 1) == 0 && area[root] <= max_area_px;
   }
 }
 
@@ -724,7 +730,7 @@ void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, i
       const int b = s.bg_row_begin[j] + k;
       if (s.bg_hole[b] || s.bg_runs[b].x1 <= s.bg_runs[b].x0) continue;
       const int root = s.bg_parent[b];
-      if (s.bg_touches_any[root] || s.bg_area[root] <= max_area_px) continue;
+      if ((s.bg_sides[root] & 2) != 0 || s.bg_area[root] <= max_area_px) continue;
       for (const int f : {fg_begin + k - 1, fg_begin + k}) {
         const int c = s.run_component[s.fg_to_filled[f]];
         int& sole = s.bg_sole_component[root];
@@ -1406,7 +1412,7 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
   std::vector<Found> found;
   // A region holds at most max_area_px detections (one per pixel, at the very most).
   const int64_t detections_per_key = options_.max_area_px + 1;
-  s.measured_regions.clear();
+  s.measured_regions.Clear();
   // Windows whose squares overlap, or come within kGrowStep of each other, are examined together
   // in the bounding rect of their squares: a face's markers lie a window apart, and labelling
   // each window on its own labelled their neighbours again, and grew around them.
@@ -1544,18 +1550,22 @@ MarkerDetectionResult MarkerDetector::DetectInWindows(const cv::Mat& image,
           continue;
         }
         if (component.area < options_.min_area_px || !reaches_a_disc(b)) continue;
-        auto [measured, first_time] = s.measured_regions.try_emplace(component.key);
-        if (first_time) {
+        int measured = s.measured_regions.Find(component.key);
+        if (measured < 0) {
           if (result.candidates == options_.max_candidates) {
             NoteCap(options_, result);
             break;
           }
           ++result.candidates;
-          MeasureComponent(grey, rect, component, options_, s, measured->second);
+          std::vector<MarkerDetection>& detections = s.measured_regions.detections();
+          const int begin = static_cast<int>(detections.size());
+          MeasureComponent(grey, rect, component, options_, s, detections);
+          measured = s.measured_regions.Add(component.key, begin);
         }
         // A detection is named by its region's key and its place among the region's detections.
-        for (size_t d = 0; d < measured->second.size(); ++d) {
-          const MarkerDetection& detection = measured->second[d];
+        const std::span<const MarkerDetection> region_detections = s.measured_regions.Of(measured);
+        for (size_t d = 0; d < region_detections.size(); ++d) {
+          const MarkerDetection& detection = region_detections[d];
           const int64_t key = component.key * detections_per_key + static_cast<int64_t>(d);
           by_rows.ForEachHolding(detection, [&](int w) { found.push_back({key, w, detection}); });
         }
