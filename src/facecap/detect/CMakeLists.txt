@@ -12,6 +12,7 @@ facecap_test(detect marker_detector_test DEPS facecap_detect_reference)
 facecap_test(detect detection_accuracy_test)
 facecap_test(detect faint_detections_test)
 facecap_test(detect marker_cores_test)
+facecap_test(detect measured_regions_test)
 facecap_test(detect edge_bits_avx2_test)
 facecap_test(detect rim_ellipse_fit_test)
 
