@@ -95,13 +95,12 @@ void MuscleSolver::StandardErrors(std::span<const bool> marker_seen,
     seen->standard_error_per_mm[j] = inverse_factor.col(j).norm();
     seen->determined[j] = seen->standard_error_per_mm[j] <= max_standard_error_per_mm_;
   }
-  // trace(M_i N^-1 M_i^T) = |L^-1 M_i^T|_F^2.
+  // trace(M_i N^-1 M_i^T) = |L^-1 M_i^T|_F^2: one product for every marker's three columns.
   const Eigen::MatrixXd& basis = solver_.design();
+  const Eigen::MatrixXd spread = inverse_factor.triangularView<Eigen::Lower>() * basis.transpose();
   seen->marker_standard_error_per_mm.resize(markers());
   for (int i = 0; i < markers(); ++i) {
-    seen->marker_standard_error_per_mm[i] =
-        (inverse_factor.triangularView<Eigen::Lower>() * basis.middleRows<3>(3 * i).transpose())
-            .norm();
+    seen->marker_standard_error_per_mm[i] = spread.middleCols<3>(3 * i).norm();
   }
 }
 
