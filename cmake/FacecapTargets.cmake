@@ -22,8 +22,9 @@ function(facecap_library layer)
   facecap_target_defaults(${target})
 endfunction()
 
-# facecap_test(<layer> <name> [USES_GL] [USES_BROWSER] [SLOW] [DEPS ...]): builds <name>.cc into
-# a GoogleTest program and registers it as <layer>/<name>. Tests run from the build tree with
+# facecap_test(<layer> <name> [USES_GL] [USES_BROWSER] [SLOW] [DEPS ...] [DEFINES ...]): builds
+# <name>.cc into a GoogleTest program and registers it as <layer>/<name>; nothing when the tests
+# are not built (FACECAP_BUILD_TESTS=OFF), DEFINES included. Tests run from the build tree with
 # FACECAP_SOURCE_DIR set, so they can find the repository's data files. SLOW: labelled `slow`, run
 # by `make test` but not again under the sanitizers. USES_BROWSER: drives headless Chromium; such
 # tests run one at a time, since two browsers on two cores starve each other's animation frames.
@@ -34,10 +35,11 @@ function(facecap_test layer name)
   if(NOT FACECAP_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(ARG "USES_GL;USES_BROWSER;SLOW" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "USES_GL;USES_BROWSER;SLOW" "" "DEPS;DEFINES" ${ARGN})
   set(target ${layer}_${name})
   add_executable(${target} ${name}.cc)
   target_link_libraries(${target} PRIVATE facecap_${layer} ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE ${ARG_DEFINES})
   facecap_target_defaults(${target})
   add_test(NAME ${layer}/${name} COMMAND ${target})
   # Each test's own TMPDIR (std::filesystem::temp_directory_path honours it), so that the

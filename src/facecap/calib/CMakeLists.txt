@@ -8,6 +8,5 @@ facecap_test(calib pose_averaging_test)
 facecap_test(calib rig_calibration_test)
 facecap_test(calib rig_accuracy_test)
 facecap_test(calib capture_calibration_test SLOW)
-facecap_test(calib stereo_photographs_test)
-target_compile_definitions(calib_stereo_photographs_test PRIVATE
-  FACECAP_OPENCV_SAMPLE_DATA="/usr/share/doc/opencv-doc/examples/data")
+facecap_test(calib stereo_photographs_test
+  DEFINES FACECAP_OPENCV_SAMPLE_DATA="/usr/share/doc/opencv-doc/examples/data")
