@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "facecap/geometry/congruent_triangles.h"
 #include "facecap/track/initial_labelling.h"
 #include "facecap/track/synthetic_take.h"
 #include "facecap/track/tracker.h"
@@ -67,6 +68,26 @@ void BM_LabelEveryFrameFromScratch(benchmark::State& state) {
   state.counters["labels_per_frame"] = static_cast<double>(labelled) / kFrames;
 }
 BENCHMARK(BM_LabelEveryFrameFromScratch)->Unit(benchmark::kMillisecond);
+
+// The congruent-triangle start of the initial stage alone (Case 2's search over the whole face):
+// the template's triangles against a frame's points, with the initial stage's support.
+void BM_LargestCongruentTriangle(benchmark::State& state) {
+  const facecap::MarkerTemplate layout = facecap::MakeTestTemplate();
+  const std::vector<Eigen::Vector3d> neutral = layout.NeutralPositions();
+  facecap::CongruentTriangleOptions options = facecap::InitialLabellingOptions{}.triangle;
+  options.min_support = layout.size() / 2;
+  int found = 0;
+  for (auto _ : state) {
+    found = 0;
+    for (int f = 0; f < kFrames; f += 30) {
+      found += facecap::FindLargestCongruentTriangle(neutral, Frames()[f].points_in_rig, options)
+                   .found();
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * (kFrames / 30));
+  state.counters["found_per_frame"] = found / (kFrames / 30.0);
+}
+BENCHMARK(BM_LargestCongruentTriangle)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -12,45 +12,38 @@
 namespace facecap {
 namespace {
 
-struct Triangle {
-  std::array<int, 3> vertices;  // Point indices.
-  // sides[e] = |vertex (e+1)%3 - vertex (e+2)%3|, the side opposite vertex e.
-  std::array<double, 3> sides;
-  std::array<double, 3> sorted_sides;
-  double area;
-};
-
-Triangle MakeTriangle(std::span<const Eigen::Vector3d> points, int a, int b, int c) {
-  Triangle triangle;
-  triangle.vertices = {a, b, c};
-  for (int e = 0; e < 3; ++e) {
-    triangle.sides[e] =
-        (points[triangle.vertices[(e + 1) % 3]] - points[triangle.vertices[(e + 2) % 3]]).norm();
+// Distances between all pairs of n points, row-major: distances[i * n + j] = |p_i - p_j|.
+std::vector<double> PairwiseDistances(std::span<const Eigen::Vector3d> points) {
+  const size_t n = points.size();
+  std::vector<double> distances(n * n, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      distances[i * n + j] = distances[j * n + i] = (points[i] - points[j]).norm();
+    }
   }
-  triangle.sorted_sides = triangle.sides;
-  std::sort(triangle.sorted_sides.begin(), triangle.sorted_sides.end());
-  triangle.area = 0.5 * (points[b] - points[a]).cross(points[c] - points[a]).norm();
-  return triangle;
+  return distances;
 }
 
-bool LongEnough(const Triangle& triangle, double min_side_mm) {
-  return triangle.sorted_sides[0] >= min_side_mm;
+// A reference triangle a < b < c waiting in the queue by area: the vertices packed 21 bits
+// each, a first, so that among equal areas the packed value orders the triangles as they were
+// enumerated.
+struct QueuedTriangle {
+  double area;
+  std::uint64_t vertices;
+};
+constexpr int kVertexBits = 21;
+constexpr std::uint64_t kVertexMask = (std::uint64_t{1} << kVertexBits) - 1;
+
+// Queue order: larger area first, then the earlier triangle.
+bool QueuedAfter(const QueuedTriangle& x, const QueuedTriangle& y) {
+  return x.area < y.area || (x.area == y.area && x.vertices > y.vertices);
 }
 
-// A key that sorts triangles by their quantised sorted sides, longest first, so that the
-// triangles whose sides lie in a given box of cells form a few contiguous runs.
-using Key = std::uint64_t;
-constexpr int kCellBits = 21;
-
-Key MakeKey(std::int64_t longest, std::int64_t middle, std::int64_t shortest) {
-  return (static_cast<Key>(longest) << (2 * kCellBits)) | (static_cast<Key>(middle) << kCellBits) |
-         static_cast<Key>(shortest);
-}
-
-std::int64_t Cell(double length, double cell_size) {
-  return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(length / cell_size)), 0,
-                                  (std::int64_t{1} << kCellBits) - 1);
-}
+// A side from current point i to current point j, and its length.
+struct Side {
+  double length;
+  int i, j;
+};
 
 // 3 + the reference points outside the triangle that `current_from_reference` maps within
 // `radius` of some current point; counting stops, short of the full count, once the points left
@@ -76,9 +69,6 @@ int CountSupport(std::span<const Eigen::Vector3d> reference_points,
   }
   return support;
 }
-
-constexpr std::array<std::array<int, 3>, 6> kPermutations = {
-    {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
 
 }  // namespace
 
@@ -116,91 +106,114 @@ CongruentTriangleMatch FindLargestCongruentTriangle(
     return best;
   }
 
-  const double cell_size = options.side_tolerance_mm;
-  std::vector<std::pair<Key, Triangle>> current_triangles;
-  for (int a = 0; a < current_count; ++a) {
-    for (int b = a + 1; b < current_count; ++b) {
-      for (int c = b + 1; c < current_count; ++c) {
-        const Triangle triangle = MakeTriangle(current_points, a, b, c);
-        if (!LongEnough(triangle, options.min_side_mm)) continue;
-        const auto& s = triangle.sorted_sides;
-        current_triangles.emplace_back(
-            MakeKey(Cell(s[2], cell_size), Cell(s[1], cell_size), Cell(s[0], cell_size)), triangle);
-      }
-    }
-  }
-  std::sort(current_triangles.begin(), current_triangles.end(),
-            [](const auto& x, const auto& y) { return x.first < y.first; });
-
-  std::vector<Triangle> reference_triangles;
+  // The reference triangles by decreasing area, popped from a heap: the search stops at the
+  // first that matches, which on a face lies among the first few dozen of thousands, so the
+  // rest are never sorted.
+  const double min_side = options.min_side_mm;
+  const std::vector<double> reference_distances = PairwiseDistances(reference_points);
+  const auto reference_distance = [&](int i, int j) {
+    return reference_distances[static_cast<size_t>(i) * reference_count + j];
+  };
+  std::vector<QueuedTriangle> queue;
+  queue.reserve(static_cast<size_t>(reference_count) * (reference_count - 1) *
+                (reference_count - 2) / 6);
   for (int a = 0; a < reference_count; ++a) {
     for (int b = a + 1; b < reference_count; ++b) {
+      if (reference_distance(a, b) < min_side) continue;
       for (int c = b + 1; c < reference_count; ++c) {
-        const Triangle triangle = MakeTriangle(reference_points, a, b, c);
-        if (LongEnough(triangle, options.min_side_mm)) reference_triangles.push_back(triangle);
+        if (reference_distance(b, c) < min_side || reference_distance(a, c) < min_side) continue;
+        const double area = 0.5 * (reference_points[b] - reference_points[a])
+                                      .cross(reference_points[c] - reference_points[a])
+                                      .norm();
+        queue.push_back({area, static_cast<std::uint64_t>(a) << (2 * kVertexBits) |
+                                   static_cast<std::uint64_t>(b) << kVertexBits |
+                                   static_cast<std::uint64_t>(c)});
       }
     }
   }
-  std::stable_sort(reference_triangles.begin(), reference_triangles.end(),
-                   [](const Triangle& x, const Triangle& y) { return x.area > y.area; });
+  std::make_heap(queue.begin(), queue.end(), QueuedAfter);
 
+  // The current sides long enough for a triangle, by length, and each current point's
+  // neighbours at such distances, by distance: the current triangles congruent to a reference
+  // triangle are found from the sides that match its side opposite vertex 2 and, for each
+  // orientation of such a side, the neighbours of its first end at the distance of vertex 2.
+  const std::vector<double> current_distances = PairwiseDistances(current_points);
+  const auto current_distance = [&](int i, int j) {
+    return current_distances[static_cast<size_t>(i) * current_count + j];
+  };
+  const auto shorter = [](const Side& x, const Side& y) {
+    return x.length < y.length ||
+           (x.length == y.length && (x.i < y.i || (x.i == y.i && x.j < y.j)));
+  };
+  std::vector<Side> current_sides;
+  std::vector<std::vector<Side>> neighbours(current_count);
+  for (int i = 0; i < current_count; ++i) {
+    for (int j = 0; j < current_count; ++j) {
+      if (j == i || current_distance(i, j) < min_side) continue;
+      neighbours[i].push_back({current_distance(i, j), i, j});
+      if (i < j) current_sides.push_back({current_distance(i, j), i, j});
+    }
+    std::sort(neighbours[i].begin(), neighbours[i].end(), shorter);
+  }
+  std::sort(current_sides.begin(), current_sides.end(), shorter);
   const double tolerance = options.side_tolerance_mm;
+  // The sides of `sorted` whose length lies within the tolerance of `length`.
+  const auto within = [tolerance](const std::vector<Side>& sorted, double length) {
+    const auto first =
+        std::lower_bound(sorted.begin(), sorted.end(), length - tolerance,
+                         [](const Side& side, double bound) { return side.length < bound; });
+    const auto last =
+        std::upper_bound(first, sorted.end(), length + tolerance,
+                         [](double bound, const Side& side) { return bound < side.length; });
+    return std::span<const Side>(first, last);
+  };
+
   best.rms_residual_mm = std::numeric_limits<double>::infinity();
   bool found = false;
-  for (const Triangle& reference : reference_triangles) {
+  while (!queue.empty()) {
+    std::pop_heap(queue.begin(), queue.end(), QueuedAfter);
+    const QueuedTriangle reference = queue.back();
+    queue.pop_back();
     // Triangles of equal area are all examined, so that ties go to the smaller residual.
     if (found && reference.area < best.reference_area_mm2) break;
-    const auto& r = reference.sorted_sides;
-    // Sorted sides within the tolerance is equivalent to some vertex correspondence with
-    // every side within it (sorting minimises the largest difference).
-    const auto cell_range = [&](double length) {
-      return std::pair{Cell(length - tolerance, cell_size), Cell(length + tolerance, cell_size)};
-    };
-    const auto [longest_lo, longest_hi] = cell_range(r[2]);
-    const auto [middle_lo, middle_hi] = cell_range(r[1]);
-    const auto [shortest_lo, shortest_hi] = cell_range(r[0]);
-    for (std::int64_t longest = longest_lo; longest <= longest_hi; ++longest) {
-      for (std::int64_t middle = middle_lo; middle <= middle_hi; ++middle) {
-        const auto begin =
-            std::lower_bound(current_triangles.begin(), current_triangles.end(),
-                             MakeKey(longest, middle, shortest_lo),
-                             [](const auto& entry, Key key) { return entry.first < key; });
-        const auto end =
-            std::upper_bound(begin, current_triangles.end(), MakeKey(longest, middle, shortest_hi),
-                             [](Key key, const auto& entry) { return key < entry.first; });
-        for (auto it = begin; it != end; ++it) {
-          const Triangle& current = it->second;
-          for (const std::array<int, 3>& permutation : kPermutations) {
-            // Reference vertex v corresponds to current vertex permutation[v]; so does the
-            // side opposite each.
-            bool congruent = true;
-            for (int e = 0; e < 3 && congruent; ++e) {
-              congruent = std::abs(reference.sides[e] - current.sides[permutation[e]]) <= tolerance;
-            }
-            if (!congruent) continue;
-            std::array<Eigen::Vector3d, 3> from, to;
-            std::array<int, 3> current_indices;
-            for (int v = 0; v < 3; ++v) {
-              from[v] = reference_points[reference.vertices[v]];
-              current_indices[v] = current.vertices[permutation[v]];
-              to[v] = current_points[current_indices[v]];
-            }
-            const HornAlignment pose = AlignHorn(from, to);
-            if (!pose.ok()) continue;
-            if (found && !(pose.rms_residual < best.rms_residual_mm)) continue;
-            const int support =
-                options.min_support > 3
-                    ? CountSupport(reference_points, current_points, reference.vertices,
-                                   pose.q_from_p, options.support_radius_mm, options.min_support)
-                    : 3;
-            if (support < options.min_support) continue;
-            found = true;
-            best.reference_indices = reference.vertices;
-            best.current_indices = current_indices;
-            best.reference_area_mm2 = reference.area;
-            best.current_from_reference = pose.q_from_p;
-            best.rms_residual_mm = pose.rms_residual;
+    const std::array<int, 3> vertices = {
+        static_cast<int>(reference.vertices >> (2 * kVertexBits)),
+        static_cast<int>(reference.vertices >> kVertexBits & kVertexMask),
+        static_cast<int>(reference.vertices & kVertexMask)};
+    // sides[e]: the side opposite vertex e, which current vertices x[(e + 1) % 3] and
+    // x[(e + 2) % 3] must span within the tolerance.
+    std::array<double, 3> sides;
+    for (int e = 0; e < 3; ++e) {
+      sides[e] = reference_distance(vertices[(e + 1) % 3], vertices[(e + 2) % 3]);
+    }
+    for (const Side& side : within(current_sides, sides[2])) {
+      for (const auto& [x0, x1] : {std::pair{side.i, side.j}, std::pair{side.j, side.i}}) {
+        for (const Side& third : within(neighbours[x0], sides[1])) {
+          const int x2 = third.j;
+          if (x2 == x1) continue;
+          const double to_x1 = current_distance(x1, x2);
+          if (!(std::abs(sides[0] - to_x1) <= tolerance && to_x1 >= min_side)) continue;
+          const std::array<int, 3> current_indices = {x0, x1, x2};
+          std::array<Eigen::Vector3d, 3> from, to;
+          for (int v = 0; v < 3; ++v) {
+            from[v] = reference_points[vertices[v]];
+            to[v] = current_points[current_indices[v]];
           }
+          const HornAlignment pose = AlignHorn(from, to);
+          if (!pose.ok()) continue;
+          if (found && !(pose.rms_residual < best.rms_residual_mm)) continue;
+          const int support =
+              options.min_support > 3
+                  ? CountSupport(reference_points, current_points, vertices, pose.q_from_p,
+                                 options.support_radius_mm, options.min_support)
+                  : 3;
+          if (support < options.min_support) continue;
+          found = true;
+          best.reference_indices = vertices;
+          best.current_indices = current_indices;
+          best.reference_area_mm2 = reference.area;
+          best.current_from_reference = pose.q_from_p;
+          best.rms_residual_mm = pose.rms_residual;
         }
       }
     }
