@@ -36,9 +36,9 @@ struct PipelineOptions {
   // `detector` as given.
   bool calibrate_faint_weak = true;
   ReconstructionOptions reconstruction;
-  // The initial stage labels a frame when 80% of the markers have a point: on the standard
+  // The initial stage labels a frame when 70% of the markers have a point: on the standard
   // take the markers at the sides of the head are seen by one camera only and give no point
-  // (42 of 48 on its first frame).
+  // (39 points for 48 markers on its first frame, 38 of them labelled).
   TrackerOptions tracker = [] {
     TrackerOptions options;
     options.initial.min_labelled_fraction = 0.7;
