@@ -961,16 +961,33 @@ bool MeasureRegion(const cv::Mat& grey, const Patch& patch_mask, const PixelRect
   }
   if (ring_pixels.empty()) return false;
   const Plane first = sums.Solve();
-  // Each residual twice: in the ring's order for the test, and reordered by the median.
   s.ring_residuals.clear();
-  for (const RingPixel& p : ring_pixels)
-    s.ring_residuals.push_back(std::abs(p.value - first.At(p.u, p.v)));
-  s.residuals.assign(s.ring_residuals.begin(), s.ring_residuals.end());
-  // 1.4826 x the median absolute residual: the standard deviation of Gaussian noise.
-  const double limit = std::max(3.0 * 1.4826 * MiddleElement(s.residuals, s.bins), 3.0);
-  for (size_t k = 0; k < ring_pixels.size(); ++k)
-    if (s.ring_residuals[k] > limit) sums.Add(ring_pixels[k], -1);
-  const Plane plane = sums.Solve();
+  double largest = 0;
+  for (const RingPixel& p : ring_pixels) {
+    const double residual = std::abs(p.value - first.At(p.u, p.v));
+    s.ring_residuals.push_back(residual);
+    largest = std::max(largest, residual);
+  }
+  // A ring pixel is dropped when its residual exceeds max(3 sigma, 3), sigma = 1.4826 x the
+  // median absolute residual (that of Gaussian noise). Most rings drop none: the largest
+  // residual is within the limit when it is at most 3, or when 3 x 1.4826 x x reaches it for
+  // the median x, which holds when it does for at least the upper half of the residuals (the
+  // product grows with x). Then the plane is the first, and the median is not needed.
+  constexpr double kMadToLimit = 3.0 * 1.4826;
+  const size_t ring_count = s.ring_residuals.size();
+  size_t reaching = 0;
+  if (largest > 3.0) {
+    for (const double residual : s.ring_residuals) reaching += kMadToLimit * residual >= largest;
+  }
+  Plane plane = first;
+  if (largest > 3.0 && reaching < ring_count - ring_count / 2) {
+    // Each residual twice: in the ring's order for the test, and reordered by the median.
+    s.residuals.assign(s.ring_residuals.begin(), s.ring_residuals.end());
+    const double limit = std::max(kMadToLimit * MiddleElement(s.residuals, s.bins), 3.0);
+    for (size_t k = 0; k < ring_pixels.size(); ++k)
+      if (s.ring_residuals[k] > limit) sums.Add(ring_pixels[k], -1);
+    plane = sums.Solve();
+  }
   const double plane_a = plane.a, plane_b = plane.b, plane_c = plane.c;
 
   // Intensity-weighted centroid over the grown region, background removed (paper 3.2). A
