@@ -1,6 +1,5 @@
 #include "facecap/detect/rim_ellipse_fit.h"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
@@ -107,6 +106,37 @@ void BilinearGreysInside(const cv::Mat& grey, const double* xs, const double* ys
 
 using Conic = Eigen::Matrix<double, 5, 1>;
 
+// Solves a x = b for the symmetric positive definite 5x5 matrix a (its lower triangle read) by
+// Cholesky's factorisation, written out for the fixed size: Eigen's LLT runs loops over
+// dynamic blocks and computes the matrix's L1 norm for a condition estimate the fit does not
+// use, and took a tenth of the rim fit's time. False where a is not positive definite.
+bool SolveCholesky5(const std::array<std::array<double, 5>, 5>& a, const Conic& b, Conic* x) {
+  std::array<std::array<double, 5>, 5> l;  // Lower triangle.
+  for (int k = 0; k < 5; ++k) {
+    double diagonal = a[k][k];
+    for (int j = 0; j < k; ++j) diagonal -= l[k][j] * l[k][j];
+    if (!(diagonal > 0)) return false;
+    l[k][k] = std::sqrt(diagonal);
+    for (int i = k + 1; i < 5; ++i) {
+      double below = a[i][k];
+      for (int j = 0; j < k; ++j) below -= l[i][j] * l[k][j];
+      l[i][k] = below / l[k][k];
+    }
+  }
+  Conic z;  // L z = b, then L^T x = z.
+  for (int i = 0; i < 5; ++i) {
+    double value = b[i];
+    for (int j = 0; j < i; ++j) value -= l[i][j] * z[j];
+    z[i] = value / l[i][i];
+  }
+  for (int i = 4; i >= 0; --i) {
+    double value = z[i];
+    for (int j = i + 1; j < 5; ++j) value -= l[j][i] * (*x)[j];
+    (*x)[i] = value / l[i][i];
+  }
+  return true;
+}
+
 // The conic A x^2 + B x y + C y^2 + D x + E y = 1 through `points` by least squares (the
 // centroid lies inside the rim, so the conic does not pass through the origin and the
 // normalisation by 1 holds), from the normal equations. False where they are singular. The
@@ -132,17 +162,13 @@ bool FitConic(std::span<const RimPoint> points, Conic* conic) {
     x1 += p.x;
     y1 += p.y;
   }
-  Eigen::Matrix<double, 5, 5> normal;
-  normal << x4, x3y, x2y2, x3, x2y,  //
-      x3y, x2y2, xy3, x2y, xy2,      //
-      x2y2, xy3, y4, xy2, y3,        //
-      x3, x2y, xy2, x2, xy,          //
-      x2y, xy2, y3, xy, y2;
+  const std::array<std::array<double, 5>, 5> normal = {{{x4, x3y, x2y2, x3, x2y},
+                                                        {x3y, x2y2, xy3, x2y, xy2},
+                                                        {x2y2, xy3, y4, xy2, y3},
+                                                        {x3, x2y, xy2, x2, xy},
+                                                        {x2y, xy2, y3, xy, y2}}};
   const Conic right(x2, xy, y2, x1, y1);
-  const Eigen::LLT<Eigen::Matrix<double, 5, 5>, Eigen::Lower> cholesky(normal);
-  if (cholesky.info() != Eigen::Success) return false;
-  *conic = cholesky.solve(right);
-  return conic->allFinite();
+  return SolveCholesky5(normal, right, conic) && conic->allFinite();
 }
 
 // Distance of a point from the conic, to first order: the conic's value over its gradient.
