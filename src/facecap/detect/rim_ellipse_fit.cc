@@ -300,7 +300,10 @@ bool FitRimEllipseCentre(const cv::Mat& grey, const CentroidMoments& start, Mark
   if (kept < kMinRimPoints) return false;
   if (kept < point_count && !FitConic(std::span(points.data(), kept), &conic)) return false;
   double cx = 0, cy = 0;
-  if (!EllipseCentre(conic, &cx, &cy) || std::hypot(cx, cy) > kMaxRimShiftPx) return false;
+  // The shift's square against the limit's: std::hypot guards against overflow, at a cost
+  // beside the fit's, that a shift of pixels cannot reach.
+  if (!EllipseCentre(conic, &cx, &cy) || cx * cx + cy * cy > kMaxRimShiftPx * kMaxRimShiftPx)
+    return false;
   *x_px = start.x_px + cx;
   *y_px = start.y_px + cy;
   return true;
