@@ -157,13 +157,16 @@ CongruentTriangleMatch FindLargestCongruentTriangle(
   }
   std::sort(current_sides.begin(), current_sides.end(), shorter);
   const double tolerance = options.side_tolerance_mm;
-  // The sides of `sorted` whose length lies within the tolerance of `length`.
-  const auto within = [tolerance](const std::vector<Side>& sorted, double length) {
+  // The sides of `sorted` whose length may lie within the tolerance of `length`: the range is
+  // wider by more than the rounding of its ends, and the test |length - side| <= tolerance is
+  // made on each.
+  const double reach = tolerance + 1e-9;
+  const auto near = [reach](const std::vector<Side>& sorted, double length) {
     const auto first =
-        std::lower_bound(sorted.begin(), sorted.end(), length - tolerance,
+        std::lower_bound(sorted.begin(), sorted.end(), length - reach,
                          [](const Side& side, double bound) { return side.length < bound; });
     const auto last =
-        std::upper_bound(first, sorted.end(), length + tolerance,
+        std::upper_bound(first, sorted.end(), length + reach,
                          [](double bound, const Side& side) { return bound < side.length; });
     return std::span<const Side>(first, last);
   };
@@ -186,11 +189,12 @@ CongruentTriangleMatch FindLargestCongruentTriangle(
     for (int e = 0; e < 3; ++e) {
       sides[e] = reference_distance(vertices[(e + 1) % 3], vertices[(e + 2) % 3]);
     }
-    for (const Side& side : within(current_sides, sides[2])) {
+    for (const Side& side : near(current_sides, sides[2])) {
+      if (!(std::abs(sides[2] - side.length) <= tolerance)) continue;
       for (const auto& [x0, x1] : {std::pair{side.i, side.j}, std::pair{side.j, side.i}}) {
-        for (const Side& third : within(neighbours[x0], sides[1])) {
+        for (const Side& third : near(neighbours[x0], sides[1])) {
           const int x2 = third.j;
-          if (x2 == x1) continue;
+          if (x2 == x1 || !(std::abs(sides[1] - third.length) <= tolerance)) continue;
           const double to_x1 = current_distance(x1, x2);
           if (!(std::abs(sides[0] - to_x1) <= tolerance && to_x1 >= min_side)) continue;
           const std::array<int, 3> current_indices = {x0, x1, x2};
