@@ -974,13 +974,15 @@ bool MeasureRegion(const cv::Mat& grey, const Patch& patch_mask, const PixelRect
   // the median x, which holds when it does for at least the upper half of the residuals (the
   // product grows with x). Then the plane is the first, and the median is not needed.
   constexpr double kMadToLimit = 3.0 * 1.4826;
-  const size_t ring_count = s.ring_residuals.size();
-  size_t reaching = 0;
-  if (largest > 3.0) {
+  bool may_drop = largest > 3.0;
+  if (may_drop) {
+    const size_t ring_count = s.ring_residuals.size();
+    size_t reaching = 0;
     for (const double residual : s.ring_residuals) reaching += kMadToLimit * residual >= largest;
+    may_drop = reaching < ring_count - ring_count / 2;
   }
   Plane plane = first;
-  if (largest > 3.0 && reaching < ring_count - ring_count / 2) {
+  if (may_drop) {
     // Each residual twice: in the ring's order for the test, and reordered by the median.
     s.residuals.assign(s.ring_residuals.begin(), s.ring_residuals.end());
     const double limit = std::max(kMadToLimit * MiddleElement(s.residuals, s.bins), 3.0);

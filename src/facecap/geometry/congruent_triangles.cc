@@ -39,10 +39,10 @@ bool QueuedAfter(const QueuedTriangle& x, const QueuedTriangle& y) {
   return x.area < y.area || (x.area == y.area && x.vertices > y.vertices);
 }
 
-// A side from current point i to current point j, and its length.
-struct Side {
-  double length;
-  int i, j;
+// A current point's neighbour and its distance.
+struct Neighbour {
+  double distance;
+  int point;
 };
 
 // 3 + the reference points outside the triangle that `current_from_reference` maps within
@@ -133,42 +133,39 @@ CongruentTriangleMatch FindLargestCongruentTriangle(
   }
   std::make_heap(queue.begin(), queue.end(), QueuedAfter);
 
-  // The current sides long enough for a triangle, by length, and each current point's
-  // neighbours at such distances, by distance: the current triangles congruent to a reference
-  // triangle are found from the sides that match its side opposite vertex 2 and, for each
-  // orientation of such a side, the neighbours of its first end at the distance of vertex 2.
+  // Each current point's neighbours at distances long enough for a side, by distance: the
+  // current triangles congruent to a reference triangle are found from each point x0, its
+  // neighbours x1 at the length of the side from vertex 0 to vertex 1, and its neighbours x2 at
+  // the length of the side from vertex 0 to vertex 2.
   const std::vector<double> current_distances = PairwiseDistances(current_points);
   const auto current_distance = [&](int i, int j) {
     return current_distances[static_cast<size_t>(i) * current_count + j];
   };
-  const auto shorter = [](const Side& x, const Side& y) {
-    return x.length < y.length ||
-           (x.length == y.length && (x.i < y.i || (x.i == y.i && x.j < y.j)));
-  };
-  std::vector<Side> current_sides;
-  std::vector<std::vector<Side>> neighbours(current_count);
+  std::vector<std::vector<Neighbour>> neighbours(current_count);
   for (int i = 0; i < current_count; ++i) {
     for (int j = 0; j < current_count; ++j) {
-      if (j == i || current_distance(i, j) < min_side) continue;
-      neighbours[i].push_back({current_distance(i, j), i, j});
-      if (i < j) current_sides.push_back({current_distance(i, j), i, j});
+      if (j != i && current_distance(i, j) >= min_side)
+        neighbours[i].push_back({current_distance(i, j), j});
     }
-    std::sort(neighbours[i].begin(), neighbours[i].end(), shorter);
+    std::sort(neighbours[i].begin(), neighbours[i].end(),
+              [](const Neighbour& x, const Neighbour& y) {
+                return x.distance < y.distance || (x.distance == y.distance && x.point < y.point);
+              });
   }
-  std::sort(current_sides.begin(), current_sides.end(), shorter);
   const double tolerance = options.side_tolerance_mm;
-  // The sides of `sorted` whose length may lie within the tolerance of `length`: the range is
-  // wider by more than the rounding of its ends, and the test |length - side| <= tolerance is
-  // made on each.
+  // The neighbours of x0 whose distance lies within the tolerance of `length`: looked up in a
+  // range wider by more than the rounding of its ends, then tested as |length - distance| <=
+  // tolerance, as the sides of the triangles are.
   const double reach = tolerance + 1e-9;
-  const auto near = [reach](const std::vector<Side>& sorted, double length) {
-    const auto first =
-        std::lower_bound(sorted.begin(), sorted.end(), length - reach,
-                         [](const Side& side, double bound) { return side.length < bound; });
-    const auto last =
-        std::upper_bound(first, sorted.end(), length + reach,
-                         [](double bound, const Side& side) { return bound < side.length; });
-    return std::span<const Side>(first, last);
+  const auto at_length = [&](int x0, double length) {
+    const std::vector<Neighbour>& sorted = neighbours[x0];
+    const auto first = std::lower_bound(
+        sorted.begin(), sorted.end(), length - reach,
+        [](const Neighbour& neighbour, double bound) { return neighbour.distance < bound; });
+    const auto last = std::upper_bound(
+        first, sorted.end(), length + reach,
+        [](double bound, const Neighbour& neighbour) { return bound < neighbour.distance; });
+    return std::span<const Neighbour>(first, last);
   };
 
   best.rms_residual_mm = std::numeric_limits<double>::infinity();
@@ -189,12 +186,13 @@ CongruentTriangleMatch FindLargestCongruentTriangle(
     for (int e = 0; e < 3; ++e) {
       sides[e] = reference_distance(vertices[(e + 1) % 3], vertices[(e + 2) % 3]);
     }
-    for (const Side& side : near(current_sides, sides[2])) {
-      if (!(std::abs(sides[2] - side.length) <= tolerance)) continue;
-      for (const auto& [x0, x1] : {std::pair{side.i, side.j}, std::pair{side.j, side.i}}) {
-        for (const Side& third : near(neighbours[x0], sides[1])) {
-          const int x2 = third.j;
-          if (x2 == x1 || !(std::abs(sides[1] - third.length) <= tolerance)) continue;
+    for (int x0 = 0; x0 < current_count; ++x0) {
+      for (const Neighbour& second : at_length(x0, sides[2])) {
+        if (!(std::abs(sides[2] - second.distance) <= tolerance)) continue;
+        const int x1 = second.point;
+        for (const Neighbour& third : at_length(x0, sides[1])) {
+          const int x2 = third.point;
+          if (x2 == x1 || !(std::abs(sides[1] - third.distance) <= tolerance)) continue;
           const double to_x1 = current_distance(x1, x2);
           if (!(std::abs(sides[0] - to_x1) <= tolerance && to_x1 >= min_side)) continue;
           const std::array<int, 3> current_indices = {x0, x1, x2};

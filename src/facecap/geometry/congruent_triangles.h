@@ -61,8 +61,8 @@ struct CongruentTriangleMatch {
 // current_from_reference. Area rather than perimeter, since a long thin triangle leaves the
 // rotation about its long side poorly determined. Pruned: reference triangles are taken from a
 // heap by decreasing area, stopping at the first that matches (no sort of them all), and the
-// current triangles congruent to one are found from the current sides sorted by length and each
-// point's neighbours sorted by distance (none are enumerated). Preconditions: options valid.
+// current triangles congruent to one are found from each point's neighbours sorted by distance
+// (none are enumerated). Preconditions: options valid.
 CongruentTriangleMatch FindLargestCongruentTriangle(
     std::span<const Eigen::Vector3d> reference_points,
     std::span<const Eigen::Vector3d> current_points, const CongruentTriangleOptions& options = {});
