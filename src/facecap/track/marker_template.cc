@@ -134,11 +134,13 @@ void MarkerTemplate::Check(const std::string& source) const {
                                 "' appears twice in group '" + marker.group + "'");
     }
   }
-  if (RigidIndices().size() < 3) {
+  // The initial stage and every later frame pose the head by four rigid markers at least
+  // (InitialLabellingOptions::min_rigid_labelled, TrackerOptions::min_rigid_matches).
+  if (RigidIndices().size() < 4) {
     throw BadInput(
         source,
-        "fewer than 3 markers in group 'rigid' (got " + std::to_string(RigidIndices().size()) + ")",
-        "the head pose needs at least 3 rigid markers, 6 or more are advised");
+        "fewer than 4 markers in group 'rigid' (got " + std::to_string(RigidIndices().size()) + ")",
+        "the head pose needs at least 4 rigid markers, 6 or more are advised");
   }
   for (const Side side : {Side::kLeft, Side::kRight}) {
     int eye_roles = 0;

@@ -78,7 +78,7 @@ struct MarkerTemplate {
   double NeutralLidDistance(const EyeMarkers& eye) const;
 
   // Throws facecap::Error (kBadInput) naming `source` and the marker when a name is empty or
-  // repeated, a position is not finite, fewer than 3 rigid markers are given (no head pose), a
+  // repeated, a position is not finite, fewer than 4 rigid markers are given (no head pose), a
   // role appears twice within its group, an eye or mouth role is outside its group, or an eye or
   // the mouth has some but not all of its roles.
   void Check(const std::string& source) const;

@@ -49,9 +49,9 @@ TEST(MarkerTemplateTest, CheckRejectsBrokenLayoutsNamingTheMarker) {
   MarkerTemplate repeated = MakeTestTemplate();
   repeated.markers[3].name = repeated.markers[0].name;
   expect_rejected(repeated, "forehead_left");
-  MarkerTemplate few_rigid = MakeTestTemplate();
-  for (int m = 0; m < 5; ++m) few_rigid.markers[m].group = "forehead";
-  expect_rejected(few_rigid, "rigid");
+  MarkerTemplate few_rigid = MakeTestTemplate();  // Three of its seven rigid markers left.
+  for (int m = 3; m < 7; ++m) few_rigid.markers[m].group = "forehead";
+  expect_rejected(few_rigid, "fewer than 4 markers in group 'rigid'");
   MarkerTemplate half_eye = MakeTestTemplate();
   half_eye.markers[half_eye.IndexOf("eye_left_upper")].role = MarkerRole::kNone;
   expect_rejected(half_eye, "eye_left");

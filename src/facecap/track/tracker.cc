@@ -482,13 +482,6 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
   result.labelled = true;
   result.tracking_case = served;
   result.message = log;
-  result.pose_from_all_matched = outcome.pose_from_all_matched;
-  if (outcome.pose_from_all_matched) {
-    result.message += std::string(log.empty() ? "" : "; ") + "case " +
-                      std::to_string(static_cast<int>(served)) + ": pose from all " +
-                      std::to_string(outcome.match_count) +
-                      " matched markers (too few rigid markers matched)";
-  }
 
   std::vector<int> point_of_marker = outcome.point_of_marker;
   HornAlignment fit = outcome.rigid_fit;
@@ -527,16 +520,37 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     }
   }
   // The final pose (NOTES.md 4.2): Horn's method on every matched rigid marker, with Cauchy
-  // weights so that one marker a millimetre or two off does not tilt the head.
+  // weights so that one marker a millimetre or two off does not tilt the head. Where fewer than
+  // min_rigid_matches rigid markers are matched even now, the case's pose came from all matched
+  // markers, and so does this one, at their places in the frame the rigid markers last posed:
+  // the few rigid markers alone, one of them off, would turn the head about the line through
+  // the others (stress take 1, frame 272: three forehead markers, one 3.5 mm off, put the face
+  // 10.8 mm RMS from the truth).
   {
+    int rigid_matched = 0;
+    for (const int m : rigid_) rigid_matched += point_of_marker[m] >= 0 ? 1 : 0;
+    result.pose_from_all_matched =
+        outcome.pose_from_all_matched && rigid_matched < options_.min_rigid_matches;
     std::vector<Eigen::Vector3d> in_face, in_rig;
-    for (const int m : rigid_) {
+    for (int m = 0; m < markers; ++m) {
       if (point_of_marker[m] < 0) continue;
-      in_face.push_back(neutral_in_face_[m]);
+      if (result.pose_from_all_matched) {
+        if (!anchor_displacement_in_face_[m]) continue;
+        in_face.push_back(neutral_in_face_[m] + *anchor_displacement_in_face_[m]);
+      } else {
+        if (layout_.markers[m].group != kRigidGroup) continue;
+        in_face.push_back(neutral_in_face_[m]);
+      }
       in_rig.push_back(points_in_rig[point_of_marker[m]]);
     }
     const RobustHornAlignment robust = AlignHornRobust(in_face, in_rig, options_.pose);
     if (robust.fit.ok()) fit = robust.fit;
+  }
+  if (result.pose_from_all_matched) {
+    result.message += std::string(log.empty() ? "" : "; ") + "case " +
+                      std::to_string(static_cast<int>(served)) + ": pose from all " +
+                      std::to_string(outcome.match_count) +
+                      " matched markers (too few rigid markers matched)";
   }
   const Rigid3& rig_from_face = fit.q_from_p;
   const Rigid3 face_from_rig = rig_from_face.Inverse();

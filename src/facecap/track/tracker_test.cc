@@ -246,7 +246,12 @@ TEST(TrackerTest, TwoRigidMarkersAndTheRestOfTheFaceGiveThePoseFromAllMatchedMar
 
 TEST(TrackerTest, NoCongruentTriangleWithSupportGoesToCaseThree) {
   const MarkerTemplate layout = MakeTestTemplate();
-  Tracker tracker(layout, Options());
+  // The three rigid markers seen are exact here, while every other marker jumps: they are to
+  // pose the frame alone (with the default four, the pose comes from all matched markers, the
+  // jump in it, and four more markers are missed).
+  TrackerOptions options = Options();
+  options.min_rigid_matches = 3;
+  Tracker tracker(layout, options);
   TakeScript script = JumpWithThreeRigidMarkers(layout);
   // At the jump every other marker also lies 3.5 mm from where frame 9 predicts it, beyond the
   // triangle search's support radius (3 mm) but within the match radius (4 mm): only the
@@ -269,6 +274,53 @@ TEST(TrackerTest, NoCongruentTriangleWithSupportGoesToCaseThree) {
   EXPECT_EQ(take.frames[10].CountState(TrackedMarkerState::kMissing), 4);
   EXPECT_EQ(take.frames[11].CountState(TrackedMarkerState::kMissing), 0);
   EXPECT_EQ(tracker.summary().cases.at(3), 1);
+}
+
+// Frames 10-13 show only the three forehead markers of the rigid seven, one of them 3 mm off
+// its place (a blurred or merged image): three points near a line leave a residual that does
+// not show it, and the head would turn about the line through the other two.
+TEST(TrackerTest, ThreeRigidMarkersOneOffArePosedWithTheWholeFace) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  const std::vector<int> rigid = layout.RigidIndices();
+  TakeScript script;
+  script.rig_from_face = SmoothPose;
+  script.noise_mm = 0.05;
+  script.hidden = [rigid](int m, int f) {
+    return f >= 10 && f < 14 && std::find(rigid.begin() + 3, rigid.end(), m) != rigid.end();
+  };
+  script.extra_displacement = [rigid](int m, int f) -> Eigen::Vector3d {
+    return f >= 10 && f < 14 && m == rigid[2] ? Eigen::Vector3d(0, 0, 3) : Eigen::Vector3d::Zero();
+  };
+  const auto worst_rotation_deg = [&](const TakeResult& take) {
+    double worst = 0;
+    for (int f = 10; f < 14; ++f) {
+      worst =
+          std::max(worst, RotationAngleBetween(take.frames[f].rig_from_face.RotationQuaternion(),
+                                               take.truth[f].rig_from_face.RotationQuaternion()) *
+                              180 / M_PI);
+    }
+    return worst;
+  };
+
+  Tracker tracker(layout, Options());
+  const TakeResult take = RunTake(tracker, script, 18);
+  ExpectAllLabelsRight(take);
+  EXPECT_EQ(tracker.summary().discarded_frames, 0);
+  for (int f = 10; f < 14; ++f) {
+    EXPECT_NE(take.frames[f].message.find("pose from all"), std::string::npos)
+        << take.frames[f].message;
+  }
+  const double worst_deg = worst_rotation_deg(take);
+  std::cout << "three rigid markers, one 3 mm off: worst rotation error " << worst_deg << " deg";
+  EXPECT_LT(worst_deg, 0.3);
+
+  // Posed by the three alone, the head turns by degrees.
+  TrackerOptions three = Options();
+  three.min_rigid_matches = 3;
+  Tracker by_three(layout, three);
+  const double three_deg = worst_rotation_deg(RunTake(by_three, script, 18));
+  std::cout << " (" << three_deg << " deg from the three alone)\n";
+  EXPECT_GT(three_deg, 1.0);
 }
 
 TEST(TrackerTest, DiscardsAFrameNothingExplainsThenGoesOnFromTheLastGoodState) {
