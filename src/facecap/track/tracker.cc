@@ -532,16 +532,18 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     result.pose_from_all_matched =
         outcome.pose_from_all_matched && rigid_matched < options_.min_rigid_matches;
     std::vector<Eigen::Vector3d> in_face, in_rig;
-    for (int m = 0; m < markers; ++m) {
-      if (point_of_marker[m] < 0) continue;
-      if (result.pose_from_all_matched) {
-        if (!anchor_displacement_in_face_[m]) continue;
+    if (result.pose_from_all_matched) {
+      for (int m = 0; m < markers; ++m) {
+        if (point_of_marker[m] < 0 || !anchor_displacement_in_face_[m]) continue;
         in_face.push_back(neutral_in_face_[m] + *anchor_displacement_in_face_[m]);
-      } else {
-        if (layout_.markers[m].group != kRigidGroup) continue;
-        in_face.push_back(neutral_in_face_[m]);
+        in_rig.push_back(points_in_rig[point_of_marker[m]]);
       }
-      in_rig.push_back(points_in_rig[point_of_marker[m]]);
+    } else {
+      for (const int m : rigid_) {
+        if (point_of_marker[m] < 0) continue;
+        in_face.push_back(neutral_in_face_[m]);
+        in_rig.push_back(points_in_rig[point_of_marker[m]]);
+      }
     }
     const RobustHornAlignment robust = AlignHornRobust(in_face, in_rig, options_.pose);
     if (robust.fit.ok()) fit = robust.fit;
