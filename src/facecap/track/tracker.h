@@ -133,9 +133,10 @@ struct TrackerOptions {
   int max_extrapolated_frames = 3;
   // A case is accepted only with this many matched rigid markers whose Horn fit has at most
   // max_rigid_rms_mm RMS residual; a rigid match off by more than rigid_outlier_mm from the
-  // fit is dropped as a wrong match. Four, not Horn's three: three points leave a residual of
-  // three degrees of freedom, which one point a few millimetres off along the line through the
-  // other two does not show, and the forehead's markers, often the only rigid ones a turned
+  // fit is dropped as a wrong match. Four, not Horn's three: three points leave the fit a
+  // residual of three degrees of freedom, so that most of one point's error passes into the
+  // pose instead of showing (a point a few millimetres off turns the head about the line
+  // through the other two), and the forehead's markers, often the only rigid ones a turned
   // head shows, lie near a line. Stress takes 1-5: head pose RMS 0.39-0.59 deg / 0.59-0.95 mm
   // with three, 0.34-0.48 deg / 0.49-0.73 mm with four (the frames with fewer posed from all
   // matched markers, below).
