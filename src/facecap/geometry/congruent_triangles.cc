@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include "facecap/geometry/horn_alignment.h"
@@ -153,6 +155,10 @@ CongruentTriangleMatch FindLargestCongruentTriangle(
               });
   }
   const double tolerance = options.side_tolerance_mm;
+  // A current side matches a reference side within the tolerance.
+  const auto fits = [tolerance](double reference_length, double current_length) {
+    return std::abs(reference_length - current_length) <= tolerance;
+  };
   // The neighbours of x0 whose distance lies within the tolerance of `length`: looked up in a
   // range wider by more than the rounding of its ends, then tested as |length - distance| <=
   // tolerance, as the sides of the triangles are.
@@ -187,14 +193,16 @@ CongruentTriangleMatch FindLargestCongruentTriangle(
       sides[e] = reference_distance(vertices[(e + 1) % 3], vertices[(e + 2) % 3]);
     }
     for (int x0 = 0; x0 < current_count; ++x0) {
+      std::optional<std::span<const Neighbour>> thirds;  // Looked up for the first x1 only.
       for (const Neighbour& second : at_length(x0, sides[2])) {
-        if (!(std::abs(sides[2] - second.distance) <= tolerance)) continue;
+        if (!fits(sides[2], second.distance)) continue;
         const int x1 = second.point;
-        for (const Neighbour& third : at_length(x0, sides[1])) {
+        if (!thirds) thirds = at_length(x0, sides[1]);
+        for (const Neighbour& third : *thirds) {
           const int x2 = third.point;
-          if (x2 == x1 || !(std::abs(sides[1] - third.distance) <= tolerance)) continue;
+          if (x2 == x1 || !fits(sides[1], third.distance)) continue;
           const double to_x1 = current_distance(x1, x2);
-          if (!(std::abs(sides[0] - to_x1) <= tolerance && to_x1 >= min_side)) continue;
+          if (!(fits(sides[0], to_x1) && to_x1 >= min_side)) continue;
           const std::array<int, 3> current_indices = {x0, x1, x2};
           std::array<Eigen::Vector3d, 3> from, to;
           for (int v = 0; v < 3; ++v) {

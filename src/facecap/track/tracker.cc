@@ -276,6 +276,11 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       options_.min_rigid_matches,
       static_cast<int>(std::ceil(options_.min_match_fraction * std::min(markers, points))));
   const Prediction prediction = Predict(frame);
+  const auto rigid_matched_in = [&](const std::vector<int>& point_of_marker) {
+    int matched = 0;
+    for (const int m : rigid_) matched += point_of_marker[m] >= 0 ? 1 : 0;
+    return matched;
+  };
 
   // Horn's method on the markers `used` (matched, at in_face_of(m) in the face frame), dropping
   // the worst while it lies off the fit by more than rigid_outlier_mm and more than
@@ -364,8 +369,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       return outcome;
     }
     outcome.rigid_fit = fit_rigid(outcome.point_of_marker);
-    int rigid_matched = 0;
-    for (const int m : rigid_) rigid_matched += outcome.point_of_marker[m] >= 0 ? 1 : 0;
+    const int rigid_matched = rigid_matched_in(outcome.point_of_marker);
     if (!outcome.rigid_fit.ok() || rigid_matched < options_.min_rigid_matches) {
       if (outcome.rigid_fit.ok()) {
         message << rigid_matched << " rigid markers matched, " << options_.min_rigid_matches
@@ -527,10 +531,10 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
   // the others (stress take 1, frame 272: three forehead markers, one 3.5 mm off, put the face
   // 10.8 mm RMS from the truth).
   {
-    int rigid_matched = 0;
-    for (const int m : rigid_) rigid_matched += point_of_marker[m] >= 0 ? 1 : 0;
+    // The recovery below places no rigid marker: these are the frame's.
+    result.rigid_markers_used = rigid_matched_in(point_of_marker);
     result.pose_from_all_matched =
-        outcome.pose_from_all_matched && rigid_matched < options_.min_rigid_matches;
+        outcome.pose_from_all_matched && result.rigid_markers_used < options_.min_rigid_matches;
     std::vector<Eigen::Vector3d> in_face, in_rig;
     if (result.pose_from_all_matched) {
       for (int m = 0; m < markers; ++m) {
@@ -776,7 +780,6 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
 
   result.rig_from_face = rig_from_face;
   result.pose_rms_mm = fit.rms_residual;
-  for (const int m : rigid_) result.rigid_markers_used += point_of_marker[m] >= 0 ? 1 : 0;
   for (int m = 0; m < markers; ++m) {
     if (point_of_marker[m] < 0) continue;
     TrackedMarker& marker = result.markers[m];
