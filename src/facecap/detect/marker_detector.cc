@@ -95,6 +95,16 @@ int FindRoot(int* parent, int i) {
   return root;
 }
 
+// The root of i, which then points at it directly: where paths are short, as between the runs of
+// two rows (each run asks for the roots of the few above it), cheaper than FindRoot's compression
+// of the whole path, and the same roots.
+int RootAndShortcut(int* parent, int i) {
+  int root = i;
+  while (parent[root] != root) root = parent[root];
+  parent[i] = root;
+  return root;
+}
+
 // The smaller index becomes the root, so that labels follow raster order deterministically.
 void Unite(int* parent, int a, int b) {
   a = FindRoot(parent, a);
@@ -457,11 +467,19 @@ void FindHoles(const std::vector<uint64_t>& mask, const PixelRect& rect, int ima
   s.bg_row_begin.resize(h + 1);
   int* fg_row_begin = s.fg_row_begin.data();
   int* bg_row_begin = s.bg_row_begin.data();
+  // A row holds at most row_capacity runs of either kind, and never more foreground runs than
+  // background ones; the arrays grow only when a row might not fit (a check per row, not a call).
   const int row_capacity = w / 2 + 2;
   int fg_count = 0, bg_count = 0;
+  Run* fg = s.fg_runs.data();
+  Run* bg = s.bg_runs.data();
+  int capacity = static_cast<int>(std::min(s.fg_runs.size(), s.bg_runs.size()));
   for (int j = 0; j < h; ++j) {
-    Run* fg = EnsureSize(s.fg_runs, fg_count + row_capacity);
-    Run* bg = EnsureSize(s.bg_runs, bg_count + row_capacity);
+    if (bg_count + row_capacity > capacity) [[unlikely]] {
+      fg = EnsureSize(s.fg_runs, bg_count + row_capacity);
+      bg = EnsureSize(s.bg_runs, bg_count + row_capacity);
+      capacity = static_cast<int>(std::min(s.fg_runs.size(), s.bg_runs.size()));
+    }
     fg_row_begin[j] = fg_count;
     bg_row_begin[j] = bg_count;
     const uint64_t* row = mask.data() + static_cast<size_t>(j) * s.stride;
@@ -493,7 +511,6 @@ void FindHoles(const std::vector<uint64_t>& mask, const PixelRect& rect, int ima
   }
   fg_row_begin[h] = fg_count;
   bg_row_begin[h] = bg_count;
-  const Run* bg = s.bg_runs.data();
   int* parent = EnsureSize(s.bg_parent, bg_count);
   int* area = EnsureSize(s.bg_area, bg_count);
   // Per region, at its root: bit 0, it touches a side of the rect that lies inside the image;
@@ -526,12 +543,11 @@ void FindHoles(const std::vector<uint64_t>& mask, const PixelRect& rect, int ima
       if (length > 0) {
         while (bg[a].x1 <= rb.x0) ++a;
         if (bg[a].x0 < rb.x1) {
-          int root = FindRoot(parent, a);
-          parent[b] = root;
+          int root = RootAndShortcut(parent, a);
           area[root] += length;
           sides[root] |= run_sides;
           while (bg[a].x1 < rb.x1 && bg[a + 1].x0 < rb.x1) {
-            const int other = FindRoot(parent, ++a);
+            const int other = RootAndShortcut(parent, ++a);
             if (other == root) continue;
             const int low = std::min(root, other), high = std::max(root, other);
             parent[high] = low;
@@ -667,6 +683,7 @@ void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, i
   // first such run above gives it its region directly; the next ones above, up to its end, join
   // theirs to it.
   const Run* filled = s.filled_runs.data();
+  int* parent = s.fg_parent.data();
   for (int j = 1; j < h; ++j) {
     int a = s.filled_row_begin[j - 1];
     const int a_end = s.filled_row_begin[j];
@@ -675,8 +692,13 @@ void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, i
       while (a < a_end && filled[a].x1 < rb.x0) ++a;
       if (a == a_end) break;
       if (filled[a].x0 > rb.x1) continue;
-      s.fg_parent[b] = FindRoot(s.fg_parent.data(), a);
-      while (a + 1 < a_end && filled[a + 1].x0 <= rb.x1) Unite(s.fg_parent.data(), ++a, b);
+      int root = RootAndShortcut(parent, a);
+      while (a + 1 < a_end && filled[a + 1].x0 <= rb.x1) {
+        const int other = RootAndShortcut(parent, ++a);
+        parent[std::max(root, other)] = std::min(root, other);
+        root = std::min(root, other);
+      }
+      parent[b] = root;
     }
   }
 
@@ -690,7 +712,8 @@ void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, i
     const int y = rect.y0 + j;
     for (int k = s.filled_row_begin[j]; k < s.filled_row_begin[j + 1]; ++k) {
       const Run& run = s.filled_runs[k];
-      const int root = FindRoot(s.fg_parent.data(), k);
+      // A run's parent precedes it and already points at its root (set so in this loop).
+      const int root = parent[k] = parent[parent[k]];
       int c;
       if (root == k) {
         c = static_cast<int>(s.components.size());
@@ -925,8 +948,9 @@ bool MeasureRegion(const cv::Mat& grey, const Patch& patch_mask, const PixelRect
   // grown region, away from other edges. Least squares, then once more without the ring pixels
   // that lie far from the first plane (a dark eye or mouth, or a neighbour's blur, in part of the
   // ring would tilt the plane and shift the centroid towards it).
-  std::vector<RingPixel>& ring_pixels = s.ring_pixels;
-  ring_pixels.clear();
+  // At most every pixel of the patch is a ring pixel: written through a pointer, counted apart.
+  RingPixel* ring_pixels = EnsureSize(s.ring_pixels, static_cast<size_t>(pw) * ph);
+  int ring_count = 0;
   // The sums in u of each row first, then their share of the sums in v: fewer products per
   // pixel, the same integers.
   PlaneSums sums;
@@ -941,7 +965,7 @@ bool MeasureRegion(const cv::Mat& grey, const Patch& patch_mask, const PixelRect
         const int i = q * 64 + std::countr_zero(bits);
         bits &= bits - 1;
         const int u = patch.x0 + i - ox, value = pixels[i];
-        ring_pixels.push_back({u, v, value});
+        ring_pixels[ring_count++] = {u, v, value};
         ++n;
         su += u;
         suu += u * u;
@@ -959,13 +983,14 @@ bool MeasureRegion(const cv::Mat& grey, const Patch& patch_mask, const PixelRect
     sums.sui += sui;
     sums.svi += si * v;
   }
-  if (ring_pixels.empty()) return false;
+  if (ring_count == 0) return false;
   const Plane first = sums.Solve();
-  s.ring_residuals.clear();
+  double* ring_residuals = EnsureSize(s.ring_residuals, ring_count);
   double largest = 0;
-  for (const RingPixel& p : ring_pixels) {
+  for (int k = 0; k < ring_count; ++k) {
+    const RingPixel& p = ring_pixels[k];
     const double residual = std::abs(p.value - first.At(p.u, p.v));
-    s.ring_residuals.push_back(residual);
+    ring_residuals[k] = residual;
     largest = std::max(largest, residual);
   }
   // A ring pixel is dropped when its residual exceeds max(3 sigma, 3), sigma = 1.4826 x the
@@ -976,18 +1001,17 @@ bool MeasureRegion(const cv::Mat& grey, const Patch& patch_mask, const PixelRect
   constexpr double kMadToLimit = 3.0 * 1.4826;
   bool may_drop = largest > 3.0;
   if (may_drop) {
-    const size_t ring_count = s.ring_residuals.size();
-    size_t reaching = 0;
-    for (const double residual : s.ring_residuals) reaching += kMadToLimit * residual >= largest;
+    int reaching = 0;
+    for (int k = 0; k < ring_count; ++k) reaching += kMadToLimit * ring_residuals[k] >= largest;
     may_drop = reaching < ring_count - ring_count / 2;
   }
   Plane plane = first;
   if (may_drop) {
     // Each residual twice: in the ring's order for the test, and reordered by the median.
-    s.residuals.assign(s.ring_residuals.begin(), s.ring_residuals.end());
+    s.residuals.assign(ring_residuals, ring_residuals + ring_count);
     const double limit = std::max(kMadToLimit * MiddleElement(s.residuals, s.bins), 3.0);
-    for (size_t k = 0; k < ring_pixels.size(); ++k)
-      if (s.ring_residuals[k] > limit) sums.Add(ring_pixels[k], -1);
+    for (int k = 0; k < ring_count; ++k)
+      if (ring_residuals[k] > limit) sums.Add(ring_pixels[k], -1);
     plane = sums.Solve();
   }
   const double plane_a = plane.a, plane_b = plane.b, plane_c = plane.c;
