@@ -1,6 +1,7 @@
 #include "facecap/detect/marker_detector.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -59,12 +60,6 @@ struct HoleSums {
 // A background run of a hole: its index, its row in the rect and its hole's HoleSums.
 struct HoleRun {
   int run = 0, row = 0, slot = 0;
-};
-
-// A pixel of the background ring around a measured region: offsets from the region's box centre.
-struct RingPixel {
-  int u = 0, v = 0;
-  int value = 0;
 };
 
 // A labelled region of the filled mask.
@@ -232,7 +227,9 @@ struct MarkerDetector::Scratch {
   std::vector<Component> components;
 
   // Bit masks over a measured region's patch (MeasureComponent).
-  std::vector<RingPixel> ring_pixels;
+  // The background ring's pixels around a measured region: offsets from the region's box centre
+  // and grey levels, an array each, so that their residuals are computed several at a time.
+  std::vector<int> ring_u, ring_v, ring_value;
   // One row of a patch: its pixels' offsets, grey levels and centroid weights (MeasureRegion).
   std::vector<double> weight_u, weight_grey, weights;
   std::vector<double> residuals, ring_residuals;
@@ -790,7 +787,6 @@ bool MeasurableWithin(const Component& component, const PixelRect& rect, int ima
 // A background plane a + b u + c v.
 struct Plane {
   double a = 0, b = 0, c = 0;
-  double At(double u, double v) const { return a + b * u + c * v; }
 };
 
 // The sums of the normal equations of a least-squares plane through ring pixels. Integers: the
@@ -800,16 +796,16 @@ struct PlaneSums {
   int64_t n = 0, su = 0, sv = 0, suu = 0, suv = 0, svv = 0, si = 0, sui = 0, svi = 0;
 
   // Adds (weight 1) or removes (weight -1) a pixel.
-  void Add(const RingPixel& p, int weight) {
+  void Add(int u, int v, int value, int weight) {
     n += weight;
-    su += weight * p.u;
-    sv += weight * p.v;
-    suu += weight * p.u * p.u;
-    suv += weight * p.u * p.v;
-    svv += weight * p.v * p.v;
-    si += weight * p.value;
-    sui += weight * p.u * p.value;
-    svi += weight * p.v * p.value;
+    su += weight * u;
+    sv += weight * v;
+    suu += weight * u * u;
+    suv += weight * u * v;
+    svv += weight * v * v;
+    si += weight * value;
+    sui += weight * u * value;
+    svi += weight * v * value;
   }
 
   // The plane; the constant mean where the pixels are too few or too one-sided for a plane.
@@ -909,6 +905,24 @@ FACECAP_ALSO_FOR_AVX2 void CoverageWeights(const double* u, const double* grey, 
   }
 }
 
+// The residuals |value - plane| of n ring pixels (MeasureRegion), and the largest of them. The
+// residuals in a loop of their own, without branches, that the compiler runs on several pixels
+// at a time (the same values in any width), the largest over four running maxima (the same
+// maximum in any order); compiled like SobelMagnitudeRow.
+FACECAP_ALSO_FOR_AVX2 double RingResiduals(const int* u, const int* v, const int* value, int n,
+                                           double plane_a, double plane_b, double plane_c,
+                                           double* residuals) {
+  for (int k = 0; k < n; ++k)
+    residuals[k] = std::abs(value[k] - (plane_a + plane_b * u[k] + plane_c * v[k]));
+  std::array<double, 4> largest = {0, 0, 0, 0};
+  int k = 0;
+  for (; k + 4 <= n; k += 4) {
+    for (int i = 0; i < 4; ++i) largest[i] = std::max(largest[i], residuals[k + i]);
+  }
+  for (; k < n; ++k) largest[0] = std::max(largest[0], residuals[k]);
+  return std::max(std::max(largest[0], largest[1]), std::max(largest[2], largest[3]));
+}
+
 // Sub-pixel measurement of one region (see MarkerDetectorOptions) whose pixels are set in
 // s.mask_self over `patch`, s.mask_other holding the closed edges of everything else; false when
 // it fails a check.
@@ -948,8 +962,11 @@ bool MeasureRegion(const cv::Mat& grey, const Patch& patch_mask, const PixelRect
   // grown region, away from other edges. Least squares, then once more without the ring pixels
   // that lie far from the first plane (a dark eye or mouth, or a neighbour's blur, in part of the
   // ring would tilt the plane and shift the centroid towards it).
-  // At most every pixel of the patch is a ring pixel: written through a pointer, counted apart.
-  RingPixel* ring_pixels = EnsureSize(s.ring_pixels, static_cast<size_t>(pw) * ph);
+  // At most every pixel of the patch is a ring pixel: written through pointers, counted apart.
+  const size_t patch_pixels = static_cast<size_t>(pw) * ph;
+  int* ring_u = EnsureSize(s.ring_u, patch_pixels);
+  int* ring_v = EnsureSize(s.ring_v, patch_pixels);
+  int* ring_value = EnsureSize(s.ring_value, patch_pixels);
   int ring_count = 0;
   // The sums in u of each row first, then their share of the sums in v: fewer products per
   // pixel, the same integers.
@@ -965,7 +982,9 @@ bool MeasureRegion(const cv::Mat& grey, const Patch& patch_mask, const PixelRect
         const int i = q * 64 + std::countr_zero(bits);
         bits &= bits - 1;
         const int u = patch.x0 + i - ox, value = pixels[i];
-        ring_pixels[ring_count++] = {u, v, value};
+        ring_u[ring_count] = u;
+        ring_v[ring_count] = v;
+        ring_value[ring_count++] = value;
         ++n;
         su += u;
         suu += u * u;
@@ -986,13 +1005,8 @@ bool MeasureRegion(const cv::Mat& grey, const Patch& patch_mask, const PixelRect
   if (ring_count == 0) return false;
   const Plane first = sums.Solve();
   double* ring_residuals = EnsureSize(s.ring_residuals, ring_count);
-  double largest = 0;
-  for (int k = 0; k < ring_count; ++k) {
-    const RingPixel& p = ring_pixels[k];
-    const double residual = std::abs(p.value - first.At(p.u, p.v));
-    ring_residuals[k] = residual;
-    largest = std::max(largest, residual);
-  }
+  const double largest = RingResiduals(ring_u, ring_v, ring_value, ring_count, first.a, first.b,
+                                       first.c, ring_residuals);
   // A ring pixel is dropped when its residual exceeds max(3 sigma, 3), sigma = 1.4826 x the
   // median absolute residual (that of Gaussian noise). Most rings drop none: the largest
   // residual is within the limit when it is at most 3, or when 3 x 1.4826 x x reaches it for
@@ -1011,7 +1025,7 @@ bool MeasureRegion(const cv::Mat& grey, const Patch& patch_mask, const PixelRect
     s.residuals.assign(ring_residuals, ring_residuals + ring_count);
     const double limit = std::max(kMadToLimit * MiddleElement(s.residuals, s.bins), 3.0);
     for (int k = 0; k < ring_count; ++k)
-      if (ring_residuals[k] > limit) sums.Add(ring_pixels[k], -1);
+      if (ring_residuals[k] > limit) sums.Add(ring_u[k], ring_v[k], ring_value[k], -1);
     plane = sums.Solve();
   }
   const double plane_a = plane.a, plane_b = plane.b, plane_c = plane.c;
