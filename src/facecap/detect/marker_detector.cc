@@ -226,14 +226,15 @@ struct MarkerDetector::Scratch {
   std::vector<HoleRun> hole_runs;
   std::vector<Component> components;
 
-  // Bit masks over a measured region's patch (MeasureComponent).
   // The background ring's pixels around a measured region: offsets from the region's box centre
-  // and grey levels, an array each, so that their residuals are computed several at a time.
+  // and grey levels, an array each, so that their residuals are computed several at a time; the
+  // residuals in the ring's order, and reordered for their median (MeasureRegion).
   std::vector<int> ring_u, ring_v, ring_value;
+  std::vector<double> ring_residuals, residuals;
+  std::vector<int> bins;
   // One row of a patch: its pixels' offsets, grey levels and centroid weights (MeasureRegion).
   std::vector<double> weight_u, weight_grey, weights;
-  std::vector<double> residuals, ring_residuals;
-  std::vector<int> bins;
+  // Bit masks over a measured region's patch (MeasureComponent).
   std::vector<uint64_t> mask_region, mask_self, mask_other, mask_grown, mask_outer, mask_near_other,
       mask_tmp;
   std::vector<CorePixel> core_pixels;
