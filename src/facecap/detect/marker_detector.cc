@@ -79,36 +79,23 @@ constexpr int kMaxMagnitude = 2040;  // |gx| + |gy| of the 3x3 Sobel on 8-bit gr
 // the disc cannot be told from noise: such a pixel weighs nothing in the centroid.
 constexpr double kMinCoverageStep = 4;
 
+// The root of i, which then points at it directly. Paths stay short: a run asks for the roots
+// of the few runs above it, and a window for those of its few neighbours; compressing the whole
+// path cost more than it saved in the labelling's passes.
 int FindRoot(int* parent, int i) {
-  int root = i;
-  while (parent[root] != root) root = parent[root];
-  while (parent[i] != root) {
-    const int next = parent[i];
-    parent[i] = root;
-    i = next;
-  }
-  return root;
-}
-
-// The root of i, which then points at it directly: where paths are short, as between the runs of
-// two rows (each run asks for the roots of the few above it), cheaper than FindRoot's compression
-// of the whole path, and the same roots.
-int RootAndShortcut(int* parent, int i) {
   int root = i;
   while (parent[root] != root) root = parent[root];
   parent[i] = root;
   return root;
 }
 
-// The smaller index becomes the root, so that labels follow raster order deterministically.
-void Unite(int* parent, int a, int b) {
+// Joins the sets of a and b and returns their root: the smaller index, so that labels follow
+// raster order deterministically.
+int Unite(int* parent, int a, int b) {
   a = FindRoot(parent, a);
   b = FindRoot(parent, b);
-  if (a < b) {
-    parent[b] = a;
-  } else if (b < a) {
-    parent[a] = b;
-  }
+  parent[std::max(a, b)] = std::min(a, b);
+  return std::min(a, b);
 }
 
 // Masks are bit rows: pixel i of a row is bit (i & 63) of word (i >> 6), bits past the row's
@@ -541,11 +528,11 @@ void FindHoles(const std::vector<uint64_t>& mask, const PixelRect& rect, int ima
       if (length > 0) {
         while (bg[a].x1 <= rb.x0) ++a;
         if (bg[a].x0 < rb.x1) {
-          int root = RootAndShortcut(parent, a);
+          int root = FindRoot(parent, a);
           area[root] += length;
           sides[root] |= run_sides;
           while (bg[a].x1 < rb.x1 && bg[a + 1].x0 < rb.x1) {
-            const int other = RootAndShortcut(parent, ++a);
+            const int other = FindRoot(parent, ++a);
             if (other == root) continue;
             const int low = std::min(root, other), high = std::max(root, other);
             parent[high] = low;
@@ -690,12 +677,8 @@ void FillAndLabel(const cv::Mat& grey, const PixelRect& rect, int image_width, i
       while (a < a_end && filled[a].x1 < rb.x0) ++a;
       if (a == a_end) break;
       if (filled[a].x0 > rb.x1) continue;
-      int root = RootAndShortcut(parent, a);
-      while (a + 1 < a_end && filled[a + 1].x0 <= rb.x1) {
-        const int other = RootAndShortcut(parent, ++a);
-        parent[std::max(root, other)] = std::min(root, other);
-        root = std::min(root, other);
-      }
+      int root = FindRoot(parent, a);
+      while (a + 1 < a_end && filled[a + 1].x0 <= rb.x1) root = Unite(parent, root, ++a);
       parent[b] = root;
     }
   }
