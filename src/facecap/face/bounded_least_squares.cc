@@ -64,22 +64,37 @@ BoundedLeastSquares::BoundedLeastSquares(Eigen::MatrixXd design, Eigen::VectorXd
   }
 }
 
-BoundedLeastSquaresWeights BoundedLeastSquares::Weigh(std::span<const double> row_weights) const {
+Eigen::VectorXd BoundedLeastSquares::RowWeights(std::span<const double> row_weights) const {
   const int m = rows();
   const std::string where = "BoundedLeastSquares::Weigh";
   if (!row_weights.empty() && static_cast<int>(row_weights.size()) != m) {
     throw BadInput(where, "row weights have " + std::to_string(row_weights.size()) +
                               " entries for " + std::to_string(m) + " rows");
   }
-  BoundedLeastSquaresWeights weighted;
-  weighted.row_weights = Eigen::VectorXd::Ones(m);
+  Eigen::VectorXd weights = Eigen::VectorXd::Ones(m);
   for (int r = 0; r < static_cast<int>(row_weights.size()); ++r) {
     if (!std::isfinite(row_weights[r]) || row_weights[r] < 0.0) {
       throw BadInput(where + ": row weight " + std::to_string(r), "must be finite and >= 0");
     }
-    weighted.row_weights(r) = row_weights[r];
+    weights(r) = row_weights[r];
   }
+  return weights;
+}
+
+BoundedLeastSquaresWeights BoundedLeastSquares::Factorised(BoundedLeastSquaresWeights weighted) {
+  // Down-weighted rows can take away column rank; the minimiser is then not unique (the box
+  // still bounds it), and the unknowns it leaves free are not determined by the data.
+  weighted.factor.emplace(weighted.normal);
+  weighted.full_rank = weighted.factor->info() == Eigen::Success &&
+                       weighted.factor->rcond() >= kMinReciprocalCondition;
+  return weighted;
+}
+
+BoundedLeastSquaresWeights BoundedLeastSquares::Weigh(std::span<const double> row_weights) const {
+  BoundedLeastSquaresWeights weighted;
+  weighted.row_weights = RowWeights(row_weights);
   const Eigen::VectorXd& weights = weighted.row_weights;
+  const int m = rows();
   const int changed = static_cast<int>((weights.array() != 1.0).count());
   if (changed == 0) return weighted;
   // A few down-weighted rows (missing markers) are cheaper as rank-one corrections of the
@@ -93,12 +108,22 @@ BoundedLeastSquaresWeights BoundedLeastSquares::Weigh(std::span<const double> ro
   } else {
     weighted.normal = design_.transpose() * weights.asDiagonal() * design_;
   }
-  // Down-weighted rows can take away column rank; the minimiser is then not unique (the box
-  // still bounds it), and the unknowns it leaves free are not determined by the data.
-  weighted.factor.emplace(weighted.normal);
-  weighted.full_rank = weighted.factor->info() == Eigen::Success &&
-                       weighted.factor->rcond() >= kMinReciprocalCondition;
-  return weighted;
+  return Factorised(std::move(weighted));
+}
+
+BoundedLeastSquaresWeights BoundedLeastSquares::Weigh(std::span<const double> row_weights,
+                                                      Eigen::MatrixXd normal) const {
+  BoundedLeastSquaresWeights weighted;
+  weighted.row_weights = RowWeights(row_weights);
+  if (normal.rows() != cols() || normal.cols() != cols()) {
+    throw BadInput("BoundedLeastSquares::Weigh", "the normal matrix is " +
+                                                     std::to_string(normal.rows()) + " x " +
+                                                     std::to_string(normal.cols()) + " for " +
+                                                     std::to_string(cols()) + " unknowns");
+  }
+  if ((weighted.row_weights.array() == 1.0).all()) return weighted;
+  weighted.normal = std::move(normal);
+  return Factorised(std::move(weighted));
 }
 
 BoundedLeastSquaresSummary BoundedLeastSquares::Solve(const Eigen::VectorXd& target,

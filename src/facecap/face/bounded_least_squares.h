@@ -88,6 +88,12 @@ class BoundedLeastSquares {
   // on a wrong size or a weight that is negative or not finite.
   BoundedLeastSquaresWeights Weigh(std::span<const double> row_weights) const;
 
+  // The same, with H = A^T W A formed by the caller, who knows A's structure (the muscle
+  // solve sums per-marker blocks it keeps, a fraction of the cost of the product): `normal`
+  // must be that matrix.
+  BoundedLeastSquaresWeights Weigh(std::span<const double> row_weights,
+                                   Eigen::MatrixXd normal) const;
+
   int rows() const { return static_cast<int>(design_.rows()); }
   int cols() const { return static_cast<int>(design_.cols()); }
   const Eigen::MatrixXd& design() const { return design_; }
@@ -99,6 +105,11 @@ class BoundedLeastSquares {
   Eigen::VectorXd lower_;
   Eigen::VectorXd upper_;
   BoundedLeastSquaresOptions options_;
+  // W's diagonal from `row_weights` (as Weigh's), checked.
+  Eigen::VectorXd RowWeights(std::span<const double> row_weights) const;
+  // `weighted` with its normal matrix set: factorised and checked for rank.
+  static BoundedLeastSquaresWeights Factorised(BoundedLeastSquaresWeights weighted);
+
   Eigen::MatrixXd normal_;                     // A^T A.
   Eigen::LLT<Eigen::MatrixXd> normal_factor_;  // Its Cholesky factor, for the cold start.
 };

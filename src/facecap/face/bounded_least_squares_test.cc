@@ -267,6 +267,37 @@ TEST(BoundedLeastSquares, OneWeighingServesEveryTarget) {
   }
 }
 
+// A caller that forms A^T W A itself (the muscle solve, from per-marker blocks) gets the solve of
+// the kept rows alone; a normal matrix of the wrong size is refused.
+TEST(BoundedLeastSquares, TheCallersNormalMatrixServesAsTheWeighing) {
+  std::mt19937 rng(12);
+  const Problem problem = RandomProblem(rng, 90, 12);
+  const BoundedLeastSquares solver(problem.design, problem.lower, problem.upper);
+  std::vector<double> weights(90);
+  Problem kept = problem;
+  kept.design.resize(0, 12);
+  kept.target.resize(0);
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(12, 12);
+  for (int r = 0; r < 90; ++r) {
+    weights[r] = r % 5 == 1 ? 0.0 : 1.0;
+    if (weights[r] == 0.0) continue;
+    normal += problem.design.row(r).transpose() * problem.design.row(r);
+    kept.design.conservativeResize(kept.design.rows() + 1, Eigen::NoChange);
+    kept.design.bottomRows<1>() = problem.design.row(r);
+    kept.target.conservativeResize(kept.target.size() + 1);
+    kept.target(kept.target.size() - 1) = problem.target(r);
+  }
+  const BoundedLeastSquaresWeights weighed = solver.Weigh(weights, normal);
+  ASSERT_TRUE(weighed.full_rank);
+  const BoundedLeastSquaresSummary shared = solver.Solve(problem.target, weighed);
+  const BoundedLeastSquaresSummary reference = SolveProblem(kept);
+  ASSERT_TRUE(shared.ok() && reference.ok());
+  EXPECT_GT(shared.active_bounds, 0);
+  EXPECT_LT((shared.solution - reference.solution).lpNorm<Eigen::Infinity>(), 1e-9);
+  EXPECT_LT(KktViolation(kept, shared.solution), 1e-9);
+  EXPECT_THROW(solver.Weigh(weights, Eigen::MatrixXd::Identity(11, 11)), Error);
+}
+
 TEST(BoundedLeastSquares, WarmStartGivesTheSameSolutionInOneSolve) {
   std::mt19937 rng(6);
   std::normal_distribution<double> small(0.0, 0.01);

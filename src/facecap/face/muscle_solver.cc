@@ -1,6 +1,7 @@
 #include "facecap/face/muscle_solver.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -68,24 +69,35 @@ MuscleSolver::MuscleSolver(Eigen::MatrixXd displacement_basis, const MuscleSolve
       solver_(MakeSolver(std::move(displacement_basis), options, /*anchored=*/false)),
       max_standard_error_per_mm_(options.max_standard_error_per_mm) {
   const Eigen::MatrixXd& basis = solver_.design();
-  normal_with_anchor_ = basis.transpose() * basis;
-  normal_with_anchor_.diagonal().array() += kAnchorWeightMm * kAnchorWeightMm;
-}
-
-void MuscleSolver::StandardErrors(std::span<const bool> marker_seen,
-                                  MuscleSolverMarkers* seen) const {
-  // The normal matrix of every marker less the unseen ones' share: most frames miss a few.
-  Eigen::MatrixXd normal = normal_with_anchor_;
-  if (!marker_seen.empty()) {
-    const Eigen::MatrixXd& basis = solver_.design();
-    for (int i = 0; i < markers(); ++i) {
-      if (marker_seen[i]) continue;
-      const auto rows = basis.middleRows<3>(3 * i);
-      normal.selfadjointView<Eigen::Lower>().rankUpdate(rows.transpose(), -1.0);
+  const int n = contractions();
+  marker_normals_.resize(n * (n + 1) / 2, markers());
+  for (int i = 0; i < markers(); ++i) {
+    const Eigen::MatrixXd normal =
+        basis.middleRows<3>(3 * i).transpose() * basis.middleRows<3>(3 * i);
+    int k = 0;
+    for (int a = 0; a < n; ++a) {
+      for (int b = a; b < n; ++b) marker_normals_(k++, i) = normal(a, b);
     }
   }
+}
+
+Eigen::MatrixXd MuscleSolver::SeenNormal(const MuscleSolverMarkers& seen) const {
+  Eigen::VectorXd seen_markers(markers());
+  for (int i = 0; i < markers(); ++i) seen_markers(i) = seen.marker_seen[i] ? 1.0 : 0.0;
+  const Eigen::VectorXd packed = marker_normals_ * seen_markers;
+  const int n = contractions();
+  Eigen::MatrixXd normal(n, n);
+  int k = 0;
+  for (int a = 0; a < n; ++a) {
+    for (int b = a; b < n; ++b) normal(a, b) = normal(b, a) = packed(k++);
+  }
+  return normal;
+}
+
+void MuscleSolver::StandardErrors(const Eigen::MatrixXd& normal_with_anchor,
+                                  MuscleSolverMarkers* seen) const {
   // diag(N^-1) = squared column norms of L^-1, with N = L L^T.
-  const Eigen::LLT<Eigen::MatrixXd> factor(normal.selfadjointView<Eigen::Lower>());
+  const Eigen::LLT<Eigen::MatrixXd> factor(normal_with_anchor);
   const int n = contractions();
   Eigen::MatrixXd inverse_factor = Eigen::MatrixXd::Identity(n, n);
   factor.matrixL().solveInPlace(inverse_factor);
@@ -95,12 +107,18 @@ void MuscleSolver::StandardErrors(std::span<const bool> marker_seen,
     seen->standard_error_per_mm[j] = inverse_factor.col(j).norm();
     seen->determined[j] = seen->standard_error_per_mm[j] <= max_standard_error_per_mm_;
   }
-  // trace(M_i N^-1 M_i^T) = |L^-1 M_i^T|_F^2: one product for every marker's three columns.
-  const Eigen::MatrixXd& basis = solver_.design();
-  const Eigen::MatrixXd spread = inverse_factor.triangularView<Eigen::Lower>() * basis.transpose();
+  // trace(M_i N^-1 M_i^T) = <M_i^T M_i, N^-1>, N^-1 = L^-T L^-1.
+  const Eigen::MatrixXd inverse =
+      inverse_factor.transpose().triangularView<Eigen::Upper>() * inverse_factor;
+  Eigen::VectorXd packed_inverse(n * (n + 1) / 2);
+  int k = 0;
+  for (int a = 0; a < n; ++a) {
+    for (int b = a; b < n; ++b) packed_inverse(k++) = (a == b ? 1.0 : 2.0) * inverse(a, b);
+  }
+  const Eigen::VectorXd variance = marker_normals_.transpose() * packed_inverse;
   seen->marker_standard_error_per_mm.resize(markers());
   for (int i = 0; i < markers(); ++i) {
-    seen->marker_standard_error_per_mm[i] = spread.middleCols<3>(3 * i).norm();
+    seen->marker_standard_error_per_mm[i] = std::sqrt(std::max(0.0, variance(i)));
   }
 }
 
@@ -113,16 +131,20 @@ MuscleSolverMarkers MuscleSolver::Weigh(std::span<const bool> marker_seen) const
   MuscleSolverMarkers seen;
   seen.marker_seen.assign(markers(), true);
   for (size_t i = 0; i < marker_seen.size(); ++i) seen.marker_seen[i] = marker_seen[i];
-  StandardErrors(marker_seen, &seen);
+  Eigen::MatrixXd normal = SeenNormal(seen);
+  Eigen::MatrixXd normal_with_anchor = normal;
+  normal_with_anchor.diagonal().array() += kAnchorWeightMm * kAnchorWeightMm;
+  StandardErrors(normal_with_anchor, &seen);
   std::vector<double> row_weights(solver_.rows());
   for (int i = 0; i < markers(); ++i) {
     seen.markers_seen += seen.marker_seen[i] ? 1 : 0;
     for (int axis = 0; axis < 3; ++axis) row_weights[3 * i + axis] = seen.marker_seen[i] ? 1 : 0;
   }
-  seen.weights = solver_.Weigh(row_weights);
+  seen.weights = solver_.Weigh(row_weights, std::move(normal));
   if (!seen.weights.full_rank && seen.markers_seen > 0) {
+    // The anchor rows, weight 1, add 0.01^2 I to the normal matrix.
     row_weights.resize(solver_.rows() + contractions(), 1.0);
-    seen.anchored_weights = anchored_solver_.Weigh(row_weights);
+    seen.anchored_weights = anchored_solver_.Weigh(row_weights, std::move(normal_with_anchor));
   }
   return seen;
 }

@@ -102,13 +102,21 @@ class MuscleSolver {
   const BoundedLeastSquares& solver() const { return solver_; }
 
  private:
-  // Fills seen->standard_error_per_mm and seen->determined.
-  void StandardErrors(std::span<const bool> marker_seen, MuscleSolverMarkers* seen) const;
+  // M_s^T M_s over the markers seen->marker_seen holds.
+  Eigen::MatrixXd SeenNormal(const MuscleSolverMarkers& seen) const;
+  // Fills seen->standard_error_per_mm, seen->determined and seen->marker_standard_error_per_mm
+  // from `normal_with_anchor`, M_s^T M_s + 0.01^2 I.
+  void StandardErrors(const Eigen::MatrixXd& normal_with_anchor, MuscleSolverMarkers* seen) const;
 
   BoundedLeastSquares anchored_solver_;  // [M; 0.01 I]: the rank-deficient frames.
   BoundedLeastSquares solver_;
-  double max_standard_error_per_mm_;    // MuscleSolverOptions::max_standard_error_per_mm.
-  Eigen::MatrixXd normal_with_anchor_;  // M^T M + 0.01^2 I.
+  double max_standard_error_per_mm_;  // MuscleSolverOptions::max_standard_error_per_mm.
+  // Column i: the upper triangle of marker i's M_i^T M_i, row by row. A set of seen markers'
+  // normal matrix is the sum of their columns, and a marker's standard error trace(M_i N^-1
+  // M_i^T) the dot product of its column with N^-1's upper triangle (off the diagonal doubled):
+  // a product of a few thousand terms each, where M_s^T M_s and the product through all of M
+  // would take tens of thousands.
+  Eigen::MatrixXd marker_normals_;
 };
 
 }  // namespace facecap
