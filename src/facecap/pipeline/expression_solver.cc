@@ -288,13 +288,25 @@ void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const b
     const auto try_step = [&](const Eigen::VectorXd& departure) -> std::optional<double> {
       MuscleSolve next = solver_.Solve(g - departure, weighed, warm_start);
       if (!next.ok()) return std::nullopt;
-      const double change = (next.contractions - frame->solve.contractions).cwiseAbs().maxCoeff();
-      const double next_misfit2 = evaluate(next.contractions);
-      // A step can overshoot where the model bends hard; one that fits worse is not taken.
-      if (next_misfit2 > misfit2 && change > options_.step_tolerance) return std::nullopt;
+      const Eigen::VectorXd step_change = next.contractions - frame->solve.contractions;
+      const double change = step_change.cwiseAbs().maxCoeff();
+      if (change <= options_.step_tolerance) {
+        // The last step: its face is the last one moved along M by the change (the chord
+        // model), which the sequential model departs from by the square of a change this small
+        // (a deformation saved a frame).
+        *model += basis * step_change;
+        misfit2 = 0;
+        for (int m = 0; m < markers; ++m) {
+          if (fitted[m]) misfit2 += (model->segment<3>(3 * m) - g.segment<3>(3 * m)).squaredNorm();
+        }
+      } else {
+        const double next_misfit2 = evaluate(next.contractions);
+        // A step can overshoot where the model bends hard; one that fits worse is not taken.
+        if (next_misfit2 > misfit2) return std::nullopt;
+        misfit2 = next_misfit2;
+        *model = displacement;
+      }
       frame->solve = std::move(next);
-      misfit2 = next_misfit2;
-      *model = displacement;
       input = departure;
       return change;
     };
