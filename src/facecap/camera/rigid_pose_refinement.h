@@ -22,7 +22,10 @@ struct RigidPoseObservation {
 
 struct RigidPoseRefinementOptions {
   int max_iterations = 10;
-  double step_tolerance = 1e-9;  // Stop when the update (rad, and mm / 1000) is smaller.
+  // Stop when the update (rad, and mm / 1000) is smaller. The reweighting converges linearly:
+  // 1e-9 took a quarter of the standard take's frames to max_iterations for pose changes of
+  // 1e-6 deg, a ten-thousandth of the pose's error there.
+  double step_tolerance = 1e-6;
   // Cauchy weights of the reprojection residuals, w = 1 / (1 + (r / s)^2), with
   // s = max(noise_px, 1.4826 x the median residual).
   double noise_px = 0.15;
