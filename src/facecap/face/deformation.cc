@@ -27,6 +27,7 @@ FaceDeformer::Part FaceDeformer::MakePart(const FaceModel& model, std::vector<in
   const MuscleRig& rig = model.muscles;
   Part part;
   part.vertices = std::move(vertices);
+  for (const int v : part.vertices) part.neutral_mm.push_back(neutral[v]);
   const auto neutral_at = [&](int k) -> const Eigen::Vector3d& {
     return neutral[part.vertices[k]];
   };
@@ -120,9 +121,7 @@ std::vector<Eigen::Vector3d> FaceDeformer::DeformPart(const Part& part,
                                                       const Eigen::VectorXd& contractions,
                                                       DeformMode mode) const {
   CheckSize(contractions);
-  std::vector<Eigen::Vector3d> vertices;
-  vertices.reserve(part.vertices.size());
-  for (int v : part.vertices) vertices.push_back(model_.neutral_mesh.vertices[v]);
+  std::vector<Eigen::Vector3d> vertices = part.neutral_mm;
   const int muscle_count = static_cast<int>(model_.muscles.muscles.size());
   if (mode == DeformMode::kLinear) {
     for (size_t j = 0; j < part.linear.size(); ++j) {

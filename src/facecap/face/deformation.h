@@ -66,10 +66,11 @@ class FaceDeformer {
   };
   // The rig's action on a set of mesh vertices (all of them, or the markers' triangles').
   struct Part {
-    std::vector<int> vertices;            // Mesh vertex indices.
-    std::vector<Influence> linear;        // One per contraction entry.
-    std::vector<std::vector<int>> reach;  // Per muscle: vertices it may reach in sequence.
-    std::vector<Turn> turns;              // Jaw, eyelid left, eyelid right.
+    std::vector<int> vertices;                // Mesh vertex indices.
+    std::vector<Eigen::Vector3d> neutral_mm;  // Their neutral positions, side by side.
+    std::vector<Influence> linear;            // One per contraction entry.
+    std::vector<std::vector<int>> reach;      // Per muscle: vertices it may reach in sequence.
+    std::vector<Turn> turns;                  // Jaw, eyelid left, eyelid right.
   };
 
   static Part MakePart(const FaceModel& model, std::vector<int> vertices);
