@@ -130,19 +130,59 @@ TakeScript JumpWithThreeRigidMarkers(const MarkerTemplate& layout) {
   return script;
 }
 
+// The same jump with the left cheek's markers turned away too: the points are a part of the face,
+// whose moments are not the whole face's (the statistic method needs the same points in both
+// clouds).
+TakeScript JumpWithThreeRigidMarkersAndACheekAway(const MarkerTemplate& layout) {
+  TakeScript script = JumpWithThreeRigidMarkers(layout);
+  const auto jump_hidden = script.hidden;
+  const std::vector<int> rigid = layout.RigidIndices();
+  script.hidden = [jump_hidden, rigid, &layout](int m, int f) {
+    const bool is_rigid = std::find(rigid.begin(), rigid.end(), m) != rigid.end();
+    return jump_hidden(m, f) ||
+           (f == 10 && !is_rigid && layout.markers[m].neutral_in_face.x() > 25);
+  };
+  return script;
+}
+
+int HiddenIn(const MarkerTemplate& layout, const TakeScript& script, int frame) {
+  int hidden = 0;
+  for (int m = 0; m < layout.size(); ++m) hidden += script.hidden(m, frame) ? 1 : 0;
+  return hidden;
+}
+
+TEST(TrackerTest, TooFewRigidMarkersForATriangleGoToTheStatisticMethod) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  Tracker tracker(layout, Options());
+  // No triangle of the three rigid markers has the support of a fourth; the statistic method,
+  // Case 3, aligns the whole face's points, and serves before the triangles of every marker.
+  const TakeResult take = RunTake(tracker, JumpWithThreeRigidMarkers(layout), 14);
+  ExpectAllLabelsRight(take);
+  EXPECT_EQ(take.frames[10].tracking_case, TrackingCase::kStatistic) << take.frames[10].message;
+  EXPECT_NE(take.frames[10].message.find("case 2: rigid markers: "), std::string::npos)
+      << take.frames[10].message;
+  EXPECT_EQ(take.frames[10].message.find("every marker"), std::string::npos)
+      << take.frames[10].message;
+  EXPECT_EQ(take.frames[10].CountState(TrackedMarkerState::kMissing), 4);
+  EXPECT_EQ(take.frames[11].CountState(TrackedMarkerState::kMissing), 0);
+  EXPECT_EQ(tracker.summary().cases.at(3), 1);
+}
+
 TEST(TrackerTest, TooFewRigidMarkersForATriangleAreHelpedByTheWholeFace) {
   const MarkerTemplate layout = MakeTestTemplate();
   Tracker tracker(layout, Options());
-  // No triangle of the three rigid markers has the support of a fourth; the triangles of every
-  // marker, where it is predicted, do (NOTES.md 4.2).
-  const TakeResult take = RunTake(tracker, JumpWithThreeRigidMarkers(layout), 14);
+  // No triangle of the three rigid markers has the support of a fourth, and the part of the face
+  // seen misleads the statistic method; the triangles of every marker, where it is predicted,
+  // have the support (NOTES.md 4.2).
+  const TakeScript script = JumpWithThreeRigidMarkersAndACheekAway(layout);
+  const TakeResult take = RunTake(tracker, script, 14);
   ExpectAllLabelsRight(take);
   EXPECT_EQ(take.frames[10].tracking_case, TrackingCase::kCongruentTriangle)
       << take.frames[10].message;
-  EXPECT_NE(take.frames[10].message.find("case 1: "), std::string::npos) << take.frames[10].message;
-  EXPECT_EQ(take.frames[10].CountState(TrackedMarkerState::kMissing), 4);
+  EXPECT_NE(take.frames[10].message.find("case 3: "), std::string::npos) << take.frames[10].message;
+  EXPECT_EQ(take.frames[10].CountState(TrackedMarkerState::kMissing), HiddenIn(layout, script, 10));
   EXPECT_EQ(take.frames[10].rigid_markers_used, 3);
-  // The four come back under their own names.
+  // The hidden markers come back under their own names.
   EXPECT_EQ(take.frames[11].CountState(TrackedMarkerState::kMissing), 0);
   EXPECT_EQ(tracker.summary().cases.at(2), 1);
 }
@@ -154,12 +194,12 @@ TEST(TrackerTest, TooFewRigidMarkersForATriangleAreHelpedByTheWholeFace) {
 TEST(TrackerTest, AJumpAfterMostOfTheFaceWasHiddenIsServedByCaseTwoOverEveryMarker) {
   const MarkerTemplate layout = MakeTestTemplate();
   Tracker tracker(layout, Options());
-  TakeScript script = JumpWithThreeRigidMarkers(layout);
+  TakeScript script = JumpWithThreeRigidMarkersAndACheekAway(layout);
   const std::vector<int> rigid = layout.RigidIndices();
   const auto jump_hidden = script.hidden;
   script.hidden = [rigid, jump_hidden](int m, int f) {
     const bool is_rigid = std::find(rigid.begin(), rigid.end(), m) != rigid.end();
-    return jump_hidden(m, f) || ((f == 8 || f == 9) && !is_rigid && m % 4 != 0);
+    return jump_hidden(m, f) || ((f == 8 || f == 9) && !is_rigid && m % 5 != 0);
   };
   const TakeResult take = RunTake(tracker, script, 14);
   ExpectAllLabelsRight(take);
@@ -168,7 +208,7 @@ TEST(TrackerTest, AJumpAfterMostOfTheFaceWasHiddenIsServedByCaseTwoOverEveryMark
   EXPECT_LT(labelled_in_frame_9, take.frames[10].match_threshold);
   EXPECT_EQ(take.frames[10].tracking_case, TrackingCase::kCongruentTriangle)
       << take.frames[10].message;
-  EXPECT_EQ(take.frames[10].CountState(TrackedMarkerState::kMissing), 4);
+  EXPECT_EQ(take.frames[10].CountState(TrackedMarkerState::kMissing), HiddenIn(layout, script, 10));
   EXPECT_EQ(tracker.summary().discarded_frames, 0);
 }
 
@@ -179,7 +219,7 @@ TEST(TrackerTest, AJumpAfterMostOfTheFaceWasHiddenIsServedByCaseTwoOverEveryMark
 TEST(TrackerTest, AJumpRightAfterTheFaceMovedFastIsServedByCaseTwoFromTheLastLabelledFace) {
   const MarkerTemplate layout = MakeTestTemplate();
   Tracker tracker(layout, Options());
-  TakeScript script = JumpWithThreeRigidMarkers(layout);
+  TakeScript script = JumpWithThreeRigidMarkersAndACheekAway(layout);
   script.expression = [](int f) {
     TestExpression expression;
     expression.smile = expression.mouth_open = expression.brow_raise = f >= 9 ? 1.0 : 0.0;
@@ -268,8 +308,6 @@ TEST(TrackerTest, NoCongruentTriangleWithSupportGoesToCaseThree) {
   ExpectAllLabelsRight(take);
   EXPECT_EQ(take.frames[10].tracking_case, TrackingCase::kStatistic) << take.frames[10].message;
   EXPECT_NE(take.frames[10].message.find("case 2: rigid markers: "), std::string::npos)
-      << take.frames[10].message;
-  EXPECT_NE(take.frames[10].message.find("every marker: "), std::string::npos)
       << take.frames[10].message;
   EXPECT_EQ(take.frames[10].CountState(TrackedMarkerState::kMissing), 4);
   EXPECT_EQ(take.frames[11].CountState(TrackedMarkerState::kMissing), 0);
