@@ -85,15 +85,43 @@ std::vector<int> SolveGatedAssignment(const Eigen::MatrixXd& cost,
       if (cost(r, c) <= gate_cost_of_row[r]) parent[find(rows + c)] = find(r);
     }
   }
-  std::vector<std::vector<int>> part_rows(rows + columns), part_columns(rows + columns);
-  for (int r = 0; r < rows; ++r) part_rows[find(r)].push_back(r);
-  for (int c = 0; c < columns; ++c) part_columns[find(rows + c)].push_back(c);
+  // The parts' rows and columns side by side, part after part (a counting sort by root): two
+  // arrays where a list per node cost an allocation each, most of the Hungarian method's time.
+  std::vector<int> begin(rows + columns + 1, 0), members(rows + columns);
+  for (int i = 0; i < rows + columns; ++i) ++begin[find(i) + 1];
+  for (int i = 0; i < rows + columns; ++i) begin[i + 1] += begin[i];
+  std::vector<int> fill(begin.begin(), begin.end() - 1);
+  for (int i = 0; i < rows + columns; ++i) members[fill[find(i)]++] = i;
+  std::vector<int> in_rows, in_columns;
   for (int part = 0; part < rows + columns; ++part) {
-    const std::vector<int>& in_rows = part_rows[part];
-    const std::vector<int>& in_columns = part_columns[part];
+    in_rows.clear();
+    in_columns.clear();
+    for (int k = begin[part]; k < begin[part + 1]; ++k) {
+      if (members[k] < rows) {
+        in_rows.push_back(members[k]);
+      } else {
+        in_columns.push_back(members[k] - rows);
+      }
+    }
     if (in_rows.empty() || in_columns.empty()) continue;  // Rows alone stay unassigned.
-    if (in_rows.size() == 1 && in_columns.size() == 1) {
-      column_of_row[in_rows[0]] = in_columns[0];  // Joined: the pair is allowed.
+    if (in_rows.size() == 1) {
+      // One row: its cheapest allowed column (every column here is one).
+      const int r = in_rows[0];
+      int best = in_columns[0];
+      for (const int c : in_columns) {
+        if (cost(r, c) < cost(r, best)) best = c;
+      }
+      column_of_row[r] = best;
+      continue;
+    }
+    if (in_columns.size() == 1) {
+      // One column: the row that gains most by taking it rather than its gate.
+      const int c = in_columns[0];
+      int best = in_rows[0];
+      for (const int r : in_rows) {
+        if (gate_cost_of_row[r] - cost(r, c) > gate_cost_of_row[best] - cost(best, c)) best = r;
+      }
+      column_of_row[best] = c;
       continue;
     }
     // One private "unassigned" column per row at its gate cost; forbidden pairs cost more than

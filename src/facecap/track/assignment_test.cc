@@ -114,6 +114,46 @@ TEST(AssignmentTest, GatedMatchesBruteForceWhereFewPairsAreAllowed) {
   EXPECT_GT(mixed, 30);
 }
 
+// Brute force with a gate per row (the tracker's distractors have their own).
+double BruteForcePerRowGate(const Eigen::MatrixXd& cost, const std::vector<double>& gates, int row,
+                            std::vector<char>& used) {
+  if (row == cost.rows()) return 0.0;
+  double best = gates[row] + BruteForcePerRowGate(cost, gates, row + 1, used);
+  for (int c = 0; c < cost.cols(); ++c) {
+    if (used[c] || cost(row, c) > gates[row]) continue;
+    used[c] = 1;
+    best = std::min(best, cost(row, c) + BruteForcePerRowGate(cost, gates, row + 1, used));
+    used[c] = 0;
+  }
+  return best;
+}
+
+// Rows of different gates competing for one column (a part of one column and several rows), for
+// several columns (one row), and in larger parts.
+TEST(AssignmentTest, GatedPerRowMatchesBruteForce) {
+  std::mt19937 random(17);
+  std::uniform_real_distribution<double> value(0.0, 10.0), gate(1.0, 4.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int rows = 1 + trial % 6;
+    const int columns = 1 + (trial / 6) % 6;
+    Eigen::MatrixXd cost(rows, columns);
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < columns; ++c) cost(r, c) = value(random);
+    }
+    std::vector<double> gates(rows);
+    for (double& g : gates) g = gate(random);
+    const std::vector<int> column_of_row = SolveGatedAssignment(cost, gates);
+    ExpectOneToOne(column_of_row);
+    double total = 0.0;
+    for (int r = 0; r < rows; ++r) {
+      if (column_of_row[r] >= 0) EXPECT_LE(cost(r, column_of_row[r]), gates[r]);
+      total += column_of_row[r] < 0 ? gates[r] : cost(r, column_of_row[r]);
+    }
+    std::vector<char> used(columns, 0);
+    EXPECT_NEAR(total, BruteForcePerRowGate(cost, gates, 0, used), 1e-9) << "trial " << trial;
+  }
+}
+
 TEST(AssignmentTest, TwoMarkersNeverShareTheirNearestPoint) {
   // Both rows are nearest column 0; greedy matching would give it to both.
   Eigen::MatrixXd cost(2, 2);
