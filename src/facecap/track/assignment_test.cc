@@ -10,17 +10,18 @@
 namespace facecap {
 namespace {
 
-// Brute force over every injective map of rows to columns, with "unassigned" (-1) at gate_cost
-// when gated.
-double BruteForce(const Eigen::MatrixXd& cost, double gate_cost, bool gated, int row,
+// Brute force over every injective map of rows to columns, with "unassigned" (-1) at the row's
+// gate cost where `gates` holds one per row (empty: every row assigned).
+double BruteForce(const Eigen::MatrixXd& cost, const std::vector<double>& gates, int row,
                   std::vector<char>& used) {
   if (row == cost.rows()) return 0.0;
-  double best = gated ? gate_cost + BruteForce(cost, gate_cost, gated, row + 1, used)
+  const bool gated = !gates.empty();
+  double best = gated ? gates[row] + BruteForce(cost, gates, row + 1, used)
                       : std::numeric_limits<double>::infinity();
   for (int c = 0; c < cost.cols(); ++c) {
-    if (used[c] || (gated && cost(row, c) > gate_cost)) continue;
+    if (used[c] || (gated && cost(row, c) > gates[row])) continue;
     used[c] = 1;
-    best = std::min(best, cost(row, c) + BruteForce(cost, gate_cost, gated, row + 1, used));
+    best = std::min(best, cost(row, c) + BruteForce(cost, gates, row + 1, used));
     used[c] = 0;
   }
   return best;
@@ -59,7 +60,7 @@ TEST(AssignmentTest, MinCostMatchesBruteForceOnRandomRectangularMatrices) {
     for (const int c : column_of_row) ASSERT_GE(c, 0);
     ExpectOneToOne(column_of_row);
     std::vector<char> used(columns, 0);
-    EXPECT_NEAR(TotalCost(cost, column_of_row, 0.0), BruteForce(cost, 0.0, false, 0, used), 1e-9);
+    EXPECT_NEAR(TotalCost(cost, column_of_row, 0.0), BruteForce(cost, {}, 0, used), 1e-9);
   }
 }
 
@@ -73,7 +74,8 @@ void ExpectGatedOptimum(const Eigen::MatrixXd& cost, double gate) {
     }
   }
   std::vector<char> used(cost.cols(), 0);
-  EXPECT_NEAR(TotalCost(cost, column_of_row, gate), BruteForce(cost, gate, true, 0, used), 1e-9);
+  EXPECT_NEAR(TotalCost(cost, column_of_row, gate),
+              BruteForce(cost, std::vector<double>(cost.rows(), gate), 0, used), 1e-9);
 }
 
 TEST(AssignmentTest, GatedMatchesBruteForceAndRespectsTheGate) {
@@ -114,20 +116,6 @@ TEST(AssignmentTest, GatedMatchesBruteForceWhereFewPairsAreAllowed) {
   EXPECT_GT(mixed, 30);
 }
 
-// Brute force with a gate per row (the tracker's distractors have their own).
-double BruteForcePerRowGate(const Eigen::MatrixXd& cost, const std::vector<double>& gates, int row,
-                            std::vector<char>& used) {
-  if (row == cost.rows()) return 0.0;
-  double best = gates[row] + BruteForcePerRowGate(cost, gates, row + 1, used);
-  for (int c = 0; c < cost.cols(); ++c) {
-    if (used[c] || cost(row, c) > gates[row]) continue;
-    used[c] = 1;
-    best = std::min(best, cost(row, c) + BruteForcePerRowGate(cost, gates, row + 1, used));
-    used[c] = 0;
-  }
-  return best;
-}
-
 // Rows of different gates competing for one column (a part of one column and several rows), for
 // several columns (one row), and in larger parts.
 TEST(AssignmentTest, GatedPerRowMatchesBruteForce) {
@@ -150,7 +138,7 @@ TEST(AssignmentTest, GatedPerRowMatchesBruteForce) {
       total += column_of_row[r] < 0 ? gates[r] : cost(r, column_of_row[r]);
     }
     std::vector<char> used(columns, 0);
-    EXPECT_NEAR(total, BruteForcePerRowGate(cost, gates, 0, used), 1e-9) << "trial " << trial;
+    EXPECT_NEAR(total, BruteForce(cost, gates, 0, used), 1e-9) << "trial " << trial;
   }
 }
 
