@@ -12,13 +12,14 @@
 // smile and an open mouth). With `deformation` kSequential the solve goes on to fit the
 // sequential model: the chord method, each step the same bounded least squares with M on
 // g - h(c_k), h(c) = sequential(c) - neutral - M c the model's departure from linear at the last
-// estimate, until the contractions change by less than `step_tolerance`. Its fixed point fits
-// the sequential model exactly when the markers are exact, and each step is one warm-started
-// solve of the linear problem, its departure mixed with the step before's (Anderson mixing of
-// depth 1) where that fits better. A frame's first step takes the last frame's departure h(c_prev)
-// (the face moves little in a frame), which halves the steps; the steps of a frame share one
-// weighing of its seen markers, and a frame that sees the markers the last one saw reuses its
-// weighing.
+// estimate, until the contractions change by less than `step_tolerance` (that last step moves
+// the fitted face along M instead of deforming it again, a second-order difference). Its fixed
+// point fits the sequential model exactly when the markers are exact, and each step is one
+// warm-started solve of the linear problem, its departure mixed with the step before's
+// (Anderson mixing of depth 1) where that fits better. A frame's first step takes the last
+// frame's departure h(c_prev) (the face moves little in a frame), which halves the steps; the
+// steps of a frame share one weighing of its seen markers, and a frame that sees the markers the
+// last one saw reuses its weighing.
 //
 // The lid markers are left out of the least squares: the eyelids are not columns of M (the
 // paper's solve has no eyelids), so a blink would otherwise be explained by the brow and cheek
