@@ -28,9 +28,7 @@ FaceDeformer::Part FaceDeformer::MakePart(const FaceModel& model, std::vector<in
   Part part;
   part.vertices = std::move(vertices);
   for (const int v : part.vertices) part.neutral_mm.push_back(neutral[v]);
-  const auto neutral_at = [&](int k) -> const Eigen::Vector3d& {
-    return neutral[part.vertices[k]];
-  };
+  const auto neutral_at = [&](int k) -> const Eigen::Vector3d& { return part.neutral_mm[k]; };
   for (const LinearMuscle& muscle : rig.muscles) {
     Influence influence;
     std::vector<int> reach;

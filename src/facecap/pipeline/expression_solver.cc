@@ -243,17 +243,22 @@ void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const b
   const std::span<const double> warm_start = PreviousContractions(previous);
   // Sequential displacements at `c`, and their squared misfit to g over the fitted markers.
   Eigen::VectorXd displacement(3 * markers);
+  const auto misfit2_of = [&](const Eigen::VectorXd& displacements) {
+    double misfit2 = 0;
+    for (int m = 0; m < markers; ++m) {
+      if (fitted[m])
+        misfit2 += (displacements.segment<3>(3 * m) - g.segment<3>(3 * m)).squaredNorm();
+    }
+    return misfit2;
+  };
   const auto evaluate = [&](const Eigen::VectorXd& c) {
     full.head(n) = c;
     const std::vector<Eigen::Vector3d> moved =
         deformer_.DeformMarkers(full, DeformMode::kSequential);
-    double misfit2 = 0;
     for (int m = 0; m < markers; ++m) {
       displacement.segment<3>(3 * m) = moved[m] - neutral_markers_[m];
-      if (fitted[m])
-        misfit2 += (displacement.segment<3>(3 * m) - g.segment<3>(3 * m)).squaredNorm();
     }
-    return misfit2;
+    return misfit2_of(displacement);
   };
   // The first step's departure: the last frame's, which the face has barely moved from (the
   // iteration then starts next to its fixed point and needs about half the steps), else none
@@ -295,10 +300,7 @@ void ExpressionSolver::FitSequential(const Eigen::VectorXd& g, std::span<const b
         // model), which the sequential model departs from by the square of a change this small
         // (a deformation saved a frame).
         *model += basis * step_change;
-        misfit2 = 0;
-        for (int m = 0; m < markers; ++m) {
-          if (fitted[m]) misfit2 += (model->segment<3>(3 * m) - g.segment<3>(3 * m)).squaredNorm();
-        }
+        misfit2 = misfit2_of(*model);
       } else {
         const double next_misfit2 = evaluate(next.contractions);
         // A step can overshoot where the model bends hard; one that fits worse is not taken.

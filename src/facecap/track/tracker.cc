@@ -431,29 +431,25 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     };
     outcome = match_under_triangle(
         FindLargestCongruentTriangle(rigid_in_face, points_in_rig, options_.triangle));
-    if (!outcome.ok) {
-      log += "; case 2: rigid markers: " + outcome.message;
-      // Case 3: the statistic method, refined by assignment ICP.
-      served = TrackingCase::kStatistic;
-      outcome = CaseOutcome{};
+    // Case 3: the statistic method, refined by assignment ICP.
+    const auto statistic_case = [&] {
+      CaseOutcome statistic_outcome;
       if (points < 4) {
-        outcome.message = "fewer than 4 points";
-      } else {
-        const StatisticAlignment statistic = AlignStatisticNear(
-            held_in_face, points_in_rig, prediction.rig_from_face, options_.statistic);
-        if (!statistic.ok()) {
-          outcome.message = "statistic method: " + statistic.message;
-        } else {
-          const AssignmentIcpResult icp = RegisterByAssignment(
-              held_in_face, points_in_rig, statistic.q_from_p, options_.statistic_icp);
-          if (icp.ok) {
-            outcome = match_under(icp.rig_from_face);
-          } else {
-            outcome.message = "ICP from the statistic pose: " + icp.message;
-          }
-        }
+        statistic_outcome.message = "fewer than 4 points";
+        return statistic_outcome;
       }
-    }
+      const StatisticAlignment statistic = AlignStatisticNear(
+          held_in_face, points_in_rig, prediction.rig_from_face, options_.statistic);
+      if (!statistic.ok()) {
+        statistic_outcome.message = "statistic method: " + statistic.message;
+        return statistic_outcome;
+      }
+      const AssignmentIcpResult icp = RegisterByAssignment(
+          held_in_face, points_in_rig, statistic.q_from_p, options_.statistic_icp);
+      if (icp.ok) return match_under(icp.rig_from_face);
+      statistic_outcome.message = "ICP from the statistic pose: " + icp.message;
+      return statistic_outcome;
+    };
     // Last, Case 2 on NOTES.md 4.2's own reference set, the labelled markers, here every marker:
     // those labelled in the last labelled frame and those lost before it (where the fitted face or
     // their neighbours put them). A turned head or hair leaves too few rigid markers in view for a
@@ -466,15 +462,23 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     // displacements of Eq. 2: 3, 10, 4, 5, 6 frames discarded with the labelled markers alone, 2,
     // 4, 4, 5, 6 with every marker; no identity swaps either way. It runs after the paper's own
     // two fallbacks (the same frames discarded and the same labels when it ran before Case 3).
-    if (!outcome.ok && served == TrackingCase::kStatistic) {
-      log += "; case 3: " + outcome.message;
-      served = TrackingCase::kCongruentTriangle;
+    const auto whole_face_case = [&] {
       CongruentTriangleOptions whole_face = options_.triangle;
       whole_face.min_support = std::max(whole_face.min_support, result.match_threshold);
       whole_face.max_reference_points = std::max(whole_face.max_reference_points, markers);
-      outcome = match_under_triangle(
+      return match_under_triangle(
           FindLargestCongruentTriangle(held_in_face, points_in_rig, whole_face));
-      if (!outcome.ok) log += "; case 2: every marker: " + outcome.message;
+    };
+    if (!outcome.ok) {
+      log += "; case 2: rigid markers: " + outcome.message;
+      served = TrackingCase::kStatistic;
+      outcome = statistic_case();
+      if (!outcome.ok) {
+        log += "; case 3: " + outcome.message;
+        served = TrackingCase::kCongruentTriangle;
+        outcome = whole_face_case();
+        if (!outcome.ok) log += "; case 2: every marker: " + outcome.message;
+      }
     }
   }
   result.match_count = outcome.match_count;
