@@ -97,7 +97,11 @@ LostMarkerGroups AssignLostMarkersByGroup(std::span<const Eigen::Vector3d> predi
     // A point another lost marker holds, outside the group and not moved by a decision yet.
     const bool held_outside =
         gives_a_best_point(current, [&](int k) { return !best_group[k] && !result.decided[k]; });
-    const bool decides = !ambiguous && swaps(current) && !held_outside;
+    // No marker of the group holds a point: their predictions have drifted beyond the gates, and
+    // stay there for as long as the markers are not found (the fitted face does not see them).
+    bool none_held = true;
+    for (int m = 0; m < markers; ++m) none_held = none_held && !(best_group[m] && current[m] >= 0);
+    const bool decides = !ambiguous && (swaps(current) || none_held) && !held_outside;
     for (int m = 0; m < markers; ++m) {
       if (!best_group[m]) continue;
       grouped[m] = 1;

@@ -25,11 +25,33 @@ TEST(LostMarkerGroupsTest, MarkersLostTogetherTakeTheirOwnPointsNotTheirNeighbou
   const LostMarkerGroups groups = AssignLostMarkersByGroup(kPredicted, points, alone);
   EXPECT_EQ(groups.decided, (std::vector<char>{1, 1}));
   EXPECT_EQ(groups.point_of_marker, (std::vector<int>{2, 0}));
-  // Nothing to undo (both unmatched): left as they were, for the gates to find in later frames.
-  const LostMarkerGroups unmatched =
-      AssignLostMarkersByGroup(kPredicted, points, std::vector<int>{-1, -1});
-  EXPECT_EQ(unmatched.decided, (std::vector<char>{0, 0}));
-  EXPECT_EQ(unmatched.point_of_marker, (std::vector<int>{-1, -1}));
+}
+
+TEST(LostMarkerGroupsTest, MarkersLostTogetherThatNoGateHoldsAreFoundAgain) {
+  // A corner and a fold 8 mm apart, both predicted 8.5 mm off the same way, as after a long loss:
+  // no point within 4 mm of either prediction, and it stays so while they are lost.
+  const std::vector<Eigen::Vector3d> predicted = {{0, 0, 770}, {8, 0, 770}};
+  const Eigen::Vector3d drift(-6, 6, 0);
+  const std::vector<Eigen::Vector3d> points = {
+      predicted[1] + drift, {40, 30, 760}, predicted[0] + drift};
+  const std::vector<int> alone = AssignToPredictions(predicted, points, 4.0);
+  EXPECT_EQ(alone, (std::vector<int>{-1, -1}));
+  const LostMarkerGroups groups = AssignLostMarkersByGroup(predicted, points, alone);
+  EXPECT_EQ(groups.decided, (std::vector<char>{1, 1}));
+  EXPECT_EQ(groups.point_of_marker, (std::vector<int>{2, 0}));
+}
+
+TEST(LostMarkerGroupsTest, ARowThatLinesUpWithItsNeighboursPointsIsLeftAsItWas) {
+  // Three lost markers in a row 8 mm apart, none holding a point, over four points in that row
+  // 5 mm beside them: shifted by one spacing or not, three markers land on points, so the offset
+  // cannot tell which are theirs.
+  std::vector<Eigen::Vector3d> predicted, points;
+  for (int k = 0; k < 3; ++k) predicted.push_back({8.0 * k, 0, 770});
+  for (int k = -1; k < 3; ++k) points.push_back({8.0 * k + 4, 3, 770});
+  const LostMarkerGroups groups =
+      AssignLostMarkersByGroup(predicted, points, std::vector<int>{-1, -1, -1});
+  EXPECT_EQ(groups.decided, (std::vector<char>{0, 0, 0}));
+  EXPECT_EQ(groups.point_of_marker, (std::vector<int>{-1, -1, -1}));
 }
 
 TEST(LostMarkerGroupsTest, OneMarkerAloneIsLeftAsItWas) {

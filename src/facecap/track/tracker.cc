@@ -743,8 +743,9 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
 
   // Markers lost before the last labelled frame (rigid ones aside: the pose rests on them; lids
   // on a single view's ray aside: they have no point), among the points no other marker took:
-  // where the match or the recovery gave one of them a lost neighbour's point, the group's common
-  // offset from its predictions gives them their own (lost_marker_groups.h).
+  // where the match or the recovery gave one of them a lost neighbour's point, or none of them a
+  // point, the group's common offset from its predictions gives them their own
+  // (lost_marker_groups.h).
   {
     std::vector<int> lost;
     std::vector<char> claimed(points, 0);

@@ -25,11 +25,11 @@
 // method gives those rigid markers. Then missing eye and mouth markers are recovered from
 // unmatched points (NOTES.md 4.3, geometry/feature_polygon_search.h), the head pose is
 // re-estimated by Horn's method from all matched rigid markers, markers lost before the last
-// labelled frame that the match or the recovery gave a lost neighbour's point take their points
-// again as a group (lost_marker_groups.h), and the displacements follow as position in the face
-// frame minus the neutral position. The paper also drops a frame whose lost markers cannot all be
-// recovered; here such markers are reported missing and the rest of the frame is kept, since an
-// occluded marker would otherwise cost every frame it is hidden in.
+// labelled frame that the match or the recovery gave a lost neighbour's point, or no point at
+// all, take their points again as a group (lost_marker_groups.h), and the displacements follow as
+// position in the face frame minus the neutral position. The paper also drops a frame whose lost
+// markers cannot all be recovered; here such markers are reported missing and the rest of the
+// frame is kept, since an occluded marker would otherwise cost every frame it is hidden in.
 //
 // Eq. 2 runs over the consecutive labelled frames since the last break: a frame that Case 2 or 3
 // served right after Case 1 broke the smooth motion the finite differences assume. A marker not
