@@ -208,8 +208,17 @@ Tracker::Prediction Tracker::Predict(int frame) const {
   // predicted head pose): a point near either hypothesis may be its own. Moving markers are near
   // the first, still ones near the second.
   prediction.held_displacement_in_face = prediction.displacement_in_face;
+  // A marker not seen in the last labelled frame is looked for where that frame's fitted face put
+  // it as well: Eq. 2 over the fitted faces triples their noise too, and the faces fitted at a
+  // fast turn's peak miss the markers by 2 mm RMS (stress seeds 1-5: 2 more returns within three
+  // frames, 0-14 more labels within 1.5 mm a take, no more beyond it in all).
   for (int m = 0; m < layout_.size(); ++m) {
-    if (seen[m]) prediction.held_displacement_in_face[m] = *history_.back().displacement_in_face[m];
+    if (seen[m]) {
+      prediction.held_displacement_in_face[m] = *history_.back().displacement_in_face[m];
+    } else if (!history_.back().fitted_displacement_in_face.empty() &&
+               history_.back().fitted_displacement_in_face[m]) {
+      prediction.held_displacement_in_face[m] = *history_.back().fitted_displacement_in_face[m];
+    }
   }
   prediction.distractors_in_face = distractors_in_face_;
   return prediction;

@@ -303,8 +303,8 @@ class Tracker {
   struct Prediction {
     Rigid3 rig_from_face;
     std::vector<Eigen::Vector3d> displacement_in_face;  // Eq. 2.
-    // Each marker's displacement in the last labelled frame: the second hypothesis of the match
-    // (see Predict).
+    // Each marker's displacement in the last labelled frame (the fitted face's, for a marker not
+    // seen there, where given): the second hypothesis of the match (see Predict).
     std::vector<Eigen::Vector3d> held_displacement_in_face;
     std::vector<Eigen::Vector3d> distractors_in_face;  // Of the last labelled frame.
   };

@@ -505,6 +505,37 @@ TEST(TrackerTest, AHiddenMarkerIsPredictedWhereTheFittedFacePutsIt) {
   EXPECT_THROW(fitted.SetFittedDisplacements(19, {}), Error);
 }
 
+// A cheek marker hidden for ten frames, its place on the fitted faces exact but the last one
+// 2 mm off (the faces fitted at a fast turn's peak miss by that much): Eq. 2 over the fitted
+// faces carries that 2.5 times over, out of the gate, and the marker is found again where the
+// last fitted face put it.
+TEST(TrackerTest, AHiddenMarkerIsAlsoLookedForWhereTheLastFittedFacePutsIt) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  const int cheek = layout.IndexOf("cheek_middle_left");
+  TakeScript script;
+  script.rig_from_face = SmoothPose;
+  script.hidden = [=](int m, int f) { return m == cheek && f >= 10 && f < 20; };
+  Tracker tracker(layout, Options());
+  for (int f = 0; f < 20; ++f) {
+    const ScriptedFrame truth = MakeScriptedFrame(layout, script, f);
+    ASSERT_TRUE(tracker.Track(f, f / kFps, truth.points_in_rig).labelled) << f;
+    const Rigid3 face_from_rig = truth.rig_from_face.Inverse();
+    std::vector<std::optional<Eigen::Vector3d>> displacement_in_face(layout.size());
+    for (int m = 0; m < layout.size(); ++m) {
+      displacement_in_face[m] =
+          face_from_rig * truth.truth_in_rig[m] - tracker.neutral_in_face()[m];
+    }
+    if (f == 19) *displacement_in_face[cheek] += Eigen::Vector3d(2, 0, 0);
+    tracker.SetFittedDisplacements(f, displacement_in_face);
+  }
+  const ScriptedFrame back = MakeScriptedFrame(layout, script, 20);
+  ASSERT_GT((tracker.PredictNext().positions_in_rig[cheek] - back.truth_in_rig[cheek]).norm(),
+            tracker.options().match_radius_mm);
+  const TrackedFrame tracked = tracker.Track(20, 20 / kFps, back.points_in_rig);
+  ASSERT_TRUE(tracked.markers[cheek].valid());
+  EXPECT_LT((tracked.markers[cheek].position_in_rig - back.truth_in_rig[cheek]).norm(), 0.5);
+}
+
 // A scripted 300-frame take: head rotations up to 35 degrees, 60 mm translations, a fast turn
 // at 250 deg/s, talking, smiling, brows and blinks, 0.1 mm noise, markers hidden for 5-20
 // frames, spurious points.
