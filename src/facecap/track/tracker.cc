@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <utility>
 
@@ -74,6 +75,9 @@ void TrackerOptions::Check() const {
   if (min_rigid_matches < 3) throw BadInput(where + ": min_rigid_matches", "must be >= 3");
   if (!(max_rigid_rms_mm > 0)) throw BadInput(where + ": max_rigid_rms_mm", "must be > 0");
   if (!(rigid_outlier_mm > 0)) throw BadInput(where + ": rigid_outlier_mm", "must be > 0");
+  if (!(lone_point_max_turn_deg_per_s >= 0)) {
+    throw BadInput(where + ": lone_point_max_turn_deg_per_s", "must be >= 0 (0: off)");
+  }
   if (all_matched_min < min_rigid_matches) {
     throw BadInput(where + ": all_matched_min", "must be >= min_rigid_matches");
   }
@@ -114,6 +118,16 @@ Tracker::Tracker(MarkerTemplate layout, const TrackerOptions& options)
     }
     mouth_orientation_ = TwiceSignedArea(hexagon) > 0 ? PolygonOrientation::kCounterClockwise
                                                       : PolygonOrientation::kClockwise;
+  }
+  in_feature_polygon_.assign(layout_.size(), 0);
+  for (const std::optional<EyeMarkers>& eye : eyes_) {
+    if (!eye) continue;
+    for (const int m : {eye->inner_canthus, eye->outer_canthus, eye->upper_lid, eye->lower_lid}) {
+      in_feature_polygon_[m] = 1;
+    }
+  }
+  if (mouth_) {
+    for (const int m : *mouth_) in_feature_polygon_[m] = 1;
   }
   last_displacement_in_face_.assign(layout_.size(), Eigen::Vector3d::Zero());
   anchor_displacement_in_face_.assign(layout_.size(), std::nullopt);
@@ -789,6 +803,55 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       if (point == point_of_marker[m]) continue;
       point_of_marker[m] = point;
       states[m] = point >= 0 ? TrackedMarkerState::kMeasured : TrackedMarkerState::kMissing;
+    }
+    // Those still missing: the only free point near the prediction, while the head turns slowly
+    // (TrackerOptions::lone_point_max_turn_deg_per_s).
+    if (history_.size() >= 2 && options_.lone_point_max_turn_deg_per_s > 0) {
+      const GoodFrame& before = history_[history_.size() - 2];
+      const double turn_deg = Eigen::AngleAxisd(history_.back().rig_from_face.rotation *
+                                                before.rig_from_face.rotation.transpose())
+                                  .angle() *
+                              180 / std::numbers::pi;
+      const double interval_s =
+          (history_.back().frame - before.frame) * options_.motion.cycle_time_s;
+      if (turn_deg <= options_.lone_point_max_turn_deg_per_s * interval_s) {
+        std::vector<char> held(points, 0);
+        for (int m = 0; m < markers; ++m) {
+          if (point_of_marker[m] >= 0) held[point_of_marker[m]] = 1;
+        }
+        const double radius = options_.recovery.candidate_radius_mm;
+        for (size_t k = 0; k < lost.size(); ++k) {
+          const int m = lost[k];
+          if (point_of_marker[m] >= 0 || in_feature_polygon_[m]) continue;
+          int lone = -1, near = 0;
+          for (size_t f = 0; f < free_points.size(); ++f) {
+            if (held[free_points[f]] || (free_in_face[f] - predicted_in_face[k]).norm() >= radius)
+              continue;
+            ++near;
+            lone = static_cast<int>(f);
+          }
+          if (near != 1) continue;
+          // A point that appears there: a marker coming back. One that lay free in the last frame
+          // too is not the marker's coming back (a lost neighbour's, or spurious).
+          const bool there_before = std::any_of(
+              prediction.distractors_in_face.begin(), prediction.distractors_in_face.end(),
+              [&](const Eigen::Vector3d& distractor) {
+                return (distractor - free_in_face[lone]).norm() < options_.distractor_radius_mm;
+              });
+          if (there_before) continue;
+          // Nor may another missing marker be predicted that near the point: two markers lost
+          // together (the chin's two) may lie one spacing off, each nearer the other's point.
+          bool shared = false;
+          for (int o = 0; o < markers && !shared; ++o) {
+            shared = o != m && point_of_marker[o] < 0 && !on_single_view_ray[o] &&
+                     (free_in_face[lone] - expected_in_face(o)).norm() < radius;
+          }
+          if (shared) continue;
+          point_of_marker[m] = free_points[lone];
+          held[free_points[lone]] = 1;
+          states[m] = TrackedMarkerState::kMeasured;
+        }
+      }
     }
   }
 

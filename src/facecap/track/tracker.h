@@ -26,7 +26,8 @@
 // unmatched points (NOTES.md 4.3, geometry/feature_polygon_search.h), the head pose is
 // re-estimated by Horn's method from all matched rigid markers, markers lost before the last
 // labelled frame that the match or the recovery gave a lost neighbour's point, or no point at
-// all, take their points again as a group (lost_marker_groups.h), and the displacements follow as
+// all, take their points again as a group (lost_marker_groups.h), one still missing takes a point
+// alone near its prediction while the head turns slowly, and the displacements follow as
 // position in the face frame minus the neutral position. The paper also drops a frame whose lost
 // markers cannot all be recovered; here such markers are reported missing and the rest of the
 // frame is kept, since an occluded marker would otherwise cost every frame it is hidden in.
@@ -153,6 +154,19 @@ struct TrackerOptions {
   int all_matched_min = 8;
   // The final head pose's robust fit to the matched rigid markers.
   RobustHornOptions pose;
+  // A marker lost before the last labelled frame that neither the match nor its group found
+  // (not an eye's or the mouth's: the recovery places those by their polygon's shape) takes the
+  // only free point within the recovery's candidate_radius_mm of its prediction, where that point
+  // has just appeared (no point lay free there in the last frame: not a lost neighbour's nor a
+  // lasting spurious one) and no other missing marker is predicted that near it, while the head
+  // turns slower than this between the last two labelled frames (deg/s). A prediction that
+  // drifted while the marker was hidden can miss its point by 4-8 mm when it comes back (a brow
+  // seen by one camera for a while on the standard take, whose muscles no seen marker shows), and
+  // in a fast turn the points are the pieces of streaks, 5 mm off: without the limit, a few more
+  // returns within three frames on stress seeds 1-5, but such points taken. With it: 57 of 58
+  // returns on the standard take (56), 513 of 615 on the stress seeds (512), 13 more labels within
+  // 1.5 mm, none beyond it. 0: off.
+  double lone_point_max_turn_deg_per_s = 90;
 
   void Check() const;  // Throws facecap::Error (kBadInput) naming the bad field.
 };
@@ -320,6 +334,8 @@ class Tracker {
   std::optional<EyeMarkers> eyes_[2];
   std::optional<std::array<int, 6>> mouth_;
   PolygonOrientation mouth_orientation_ = PolygonOrientation::kAny;
+  // Per marker: a corner of an eye's quadrangle or of the mouth's hexagon (NOTES.md 4.3).
+  std::vector<char> in_feature_polygon_;
   // Per marker, its nearest markers on the neutral face, and their displacements in the frame
   // it was last seen: without fitted faces, a lost marker is predicted to move as its
   // neighbours have moved since.

@@ -536,6 +536,46 @@ TEST(TrackerTest, AHiddenMarkerIsAlsoLookedForWhereTheLastFittedFacePutsIt) {
   EXPECT_LT((tracked.markers[cheek].position_in_rig - back.truth_in_rig[cheek]).norm(), 0.5);
 }
 
+// A cheek marker moves 6 mm while hidden for ten frames, its neighbours still and no fitted face
+// given: its prediction stays where it was hidden, beyond the gate when it comes back, and its
+// point is the only one near that prediction. It takes that point while the head turns slower
+// than the limit, and not above it (in a fast turn the points are the pieces of streaks).
+TEST(TrackerTest, ALostMarkerTakesTheOnlyPointNearItsPredictionWhileTheHeadTurnsSlowly) {
+  const MarkerTemplate layout = MakeTestTemplate();
+  const int cheek = layout.IndexOf("cheek_middle_left");
+  TakeScript script;
+  script.rig_from_face = SmoothPose;
+  script.hidden = [=](int m, int f) { return m == cheek && f >= 10 && f < 20; };
+  script.extra_displacement = [=](int m, int f) -> Eigen::Vector3d {
+    if (m != cheek) return Eigen::Vector3d::Zero();
+    return Eigen::Vector3d(6, 0, 0) * std::clamp((f - 10) / 6.0, 0.0, 1.0);
+  };
+  const Eigen::Matrix3d turn = SmoothPose(19).rotation * SmoothPose(18).rotation.transpose();
+  const double turn_deg_per_s = Eigen::AngleAxisd(turn).angle() * 180 / M_PI * kFps;
+  ASSERT_GT(turn_deg_per_s, 1.0);
+  for (const double limit : {2 * turn_deg_per_s, 0.5 * turn_deg_per_s, 0.0}) {
+    TrackerOptions options = Options();
+    options.lone_point_max_turn_deg_per_s = limit;
+    Tracker tracker(layout, options);
+    for (int f = 0; f < 20; ++f) {
+      const ScriptedFrame truth = MakeScriptedFrame(layout, script, f);
+      ASSERT_TRUE(tracker.Track(f, f / kFps, truth.points_in_rig).labelled) << f;
+    }
+    const ScriptedFrame back = MakeScriptedFrame(layout, script, 20);
+    const double miss_mm =
+        (tracker.PredictNext().positions_in_rig[cheek] - back.truth_in_rig[cheek]).norm();
+    ASSERT_GT(miss_mm, options.match_radius_mm);
+    ASSERT_LT(miss_mm, options.recovery.candidate_radius_mm);
+    const TrackedMarker tracked = tracker.Track(20, 20 / kFps, back.points_in_rig).markers[cheek];
+    if (limit > turn_deg_per_s) {
+      ASSERT_TRUE(tracked.valid()) << limit;
+      EXPECT_LT((tracked.position_in_rig - back.truth_in_rig[cheek]).norm(), 0.5);
+    } else {
+      EXPECT_FALSE(tracked.valid()) << limit;
+    }
+  }
+}
+
 // A scripted 300-frame take: head rotations up to 35 degrees, 60 mm translations, a fast turn
 // at 250 deg/s, talking, smiling, brows and blinks, 0.1 mm noise, markers hidden for 5-20
 // frames, spurious points.
