@@ -505,6 +505,14 @@ TEST(TrackerTest, AHiddenMarkerIsPredictedWhereTheFittedFacePutsIt) {
   EXPECT_THROW(fitted.SetFittedDisplacements(19, {}), Error);
 }
 
+// Smooth head motion, marker `hidden` unseen in frames 10-19.
+TakeScript HiddenFromFrameTenToNineteen(int hidden) {
+  TakeScript script;
+  script.rig_from_face = SmoothPose;
+  script.hidden = [=](int m, int f) { return m == hidden && f >= 10 && f < 20; };
+  return script;
+}
+
 // A cheek marker hidden for ten frames, its place on the fitted faces exact but the last one
 // 2 mm off (the faces fitted at a fast turn's peak miss by that much): Eq. 2 over the fitted
 // faces carries that 2.5 times over, out of the gate, and the marker is found again where the
@@ -512,9 +520,7 @@ TEST(TrackerTest, AHiddenMarkerIsPredictedWhereTheFittedFacePutsIt) {
 TEST(TrackerTest, AHiddenMarkerIsAlsoLookedForWhereTheLastFittedFacePutsIt) {
   const MarkerTemplate layout = MakeTestTemplate();
   const int cheek = layout.IndexOf("cheek_middle_left");
-  TakeScript script;
-  script.rig_from_face = SmoothPose;
-  script.hidden = [=](int m, int f) { return m == cheek && f >= 10 && f < 20; };
+  TakeScript script = HiddenFromFrameTenToNineteen(cheek);
   Tracker tracker(layout, Options());
   for (int f = 0; f < 20; ++f) {
     const ScriptedFrame truth = MakeScriptedFrame(layout, script, f);
@@ -543,9 +549,7 @@ TEST(TrackerTest, AHiddenMarkerIsAlsoLookedForWhereTheLastFittedFacePutsIt) {
 TEST(TrackerTest, ALostMarkerTakesTheOnlyPointNearItsPredictionWhileTheHeadTurnsSlowly) {
   const MarkerTemplate layout = MakeTestTemplate();
   const int cheek = layout.IndexOf("cheek_middle_left");
-  TakeScript script;
-  script.rig_from_face = SmoothPose;
-  script.hidden = [=](int m, int f) { return m == cheek && f >= 10 && f < 20; };
+  TakeScript script = HiddenFromFrameTenToNineteen(cheek);
   script.extra_displacement = [=](int m, int f) -> Eigen::Vector3d {
     if (m != cheek) return Eigen::Vector3d::Zero();
     return Eigen::Vector3d(6, 0, 0) * std::clamp((f - 10) / 6.0, 0.0, 1.0);
