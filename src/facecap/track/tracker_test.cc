@@ -578,6 +578,9 @@ TEST(TrackerTest, ALostMarkerTakesTheOnlyPointNearItsPredictionWhileTheHeadTurns
       EXPECT_FALSE(tracked.valid()) << limit;
     }
   }
+  TrackerOptions negative = Options();
+  negative.lone_point_max_turn_deg_per_s = -1;
+  EXPECT_THROW(Tracker(layout, negative), Error);
 }
 
 // A scripted 300-frame take: head rotations up to 35 degrees, 60 mm translations, a fast turn
