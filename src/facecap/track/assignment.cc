@@ -87,11 +87,11 @@ std::vector<int> SolveGatedAssignment(const Eigen::MatrixXd& cost,
   }
   // The parts' rows and columns side by side, part after part (a counting sort by root): two
   // arrays where a list per node cost an allocation each, most of the Hungarian method's time.
-  std::vector<int> begin(rows + columns + 1, 0), members(rows + columns);
-  for (int i = 0; i < rows + columns; ++i) ++begin[find(i) + 1];
+  std::vector<int> root(rows + columns), begin(rows + columns + 1, 0), members(rows + columns);
+  for (int i = 0; i < rows + columns; ++i) ++begin[(root[i] = find(i)) + 1];
   for (int i = 0; i < rows + columns; ++i) begin[i + 1] += begin[i];
   std::vector<int> fill(begin.begin(), begin.end() - 1);
-  for (int i = 0; i < rows + columns; ++i) members[fill[find(i)]++] = i;
+  for (int i = 0; i < rows + columns; ++i) members[fill[root[i]]++] = i;
   std::vector<int> in_rows, in_columns;
   for (int part = 0; part < rows + columns; ++part) {
     in_rows.clear();

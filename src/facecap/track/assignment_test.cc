@@ -36,6 +36,16 @@ double TotalCost(const Eigen::MatrixXd& cost, const std::vector<int>& column_of_
   return total;
 }
 
+// Costs uniform in [0, 10), row by row.
+Eigen::MatrixXd RandomCost(int rows, int columns, std::mt19937& random) {
+  std::uniform_real_distribution<double> value(0.0, 10.0);
+  Eigen::MatrixXd cost(rows, columns);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < columns; ++c) cost(r, c) = value(random);
+  }
+  return cost;
+}
+
 void ExpectOneToOne(const std::vector<int>& column_of_row) {
   std::vector<int> assigned;
   for (const int c : column_of_row) {
@@ -47,14 +57,10 @@ void ExpectOneToOne(const std::vector<int>& column_of_row) {
 
 TEST(AssignmentTest, MinCostMatchesBruteForceOnRandomRectangularMatrices) {
   std::mt19937 random(3);
-  std::uniform_real_distribution<double> value(0.0, 10.0);
   for (int trial = 0; trial < 200; ++trial) {
     const int rows = 1 + trial % 6;
     const int columns = rows + trial % 3;
-    Eigen::MatrixXd cost(rows, columns);
-    for (int r = 0; r < rows; ++r) {
-      for (int c = 0; c < columns; ++c) cost(r, c) = value(random);
-    }
+    const Eigen::MatrixXd cost = RandomCost(rows, columns, random);
     const std::vector<int> column_of_row = SolveMinCostAssignment(cost);
     ASSERT_EQ(column_of_row.size(), static_cast<size_t>(rows));
     for (const int c : column_of_row) ASSERT_GE(c, 0);
@@ -80,15 +86,11 @@ void ExpectGatedOptimum(const Eigen::MatrixXd& cost, double gate) {
 
 TEST(AssignmentTest, GatedMatchesBruteForceAndRespectsTheGate) {
   std::mt19937 random(5);
-  std::uniform_real_distribution<double> value(0.0, 10.0);
   const double gate = 4.0;
   for (int trial = 0; trial < 200; ++trial) {
     const int rows = 1 + trial % 6;
     const int columns = 1 + (trial / 6) % 6;  // More rows than columns too.
-    Eigen::MatrixXd cost(rows, columns);
-    for (int r = 0; r < rows; ++r) {
-      for (int c = 0; c < columns; ++c) cost(r, c) = value(random);
-    }
+    const Eigen::MatrixXd cost = RandomCost(rows, columns, random);
     ExpectGatedOptimum(cost, gate);
   }
 }
@@ -97,16 +99,12 @@ TEST(AssignmentTest, GatedMatchesBruteForceAndRespectsTheGate) {
 // parts (single pairs, small clusters, rows with no column) that are solved one by one.
 TEST(AssignmentTest, GatedMatchesBruteForceWhereFewPairsAreAllowed) {
   std::mt19937 random(11);
-  std::uniform_real_distribution<double> value(0.0, 10.0);
   const double gate = 1.5;
   int mixed = 0;
   for (int trial = 0; trial < 150; ++trial) {
     const int rows = 2 + trial % 7;
     const int columns = 2 + (trial / 7) % 7;
-    Eigen::MatrixXd cost(rows, columns);
-    for (int r = 0; r < rows; ++r) {
-      for (int c = 0; c < columns; ++c) cost(r, c) = value(random);
-    }
+    const Eigen::MatrixXd cost = RandomCost(rows, columns, random);
     // Trials where two or more rows have an allowed column and some row has none.
     int allowed_rows = 0;
     for (int r = 0; r < rows; ++r) allowed_rows += (cost.row(r).array() <= gate).any();
@@ -120,14 +118,11 @@ TEST(AssignmentTest, GatedMatchesBruteForceWhereFewPairsAreAllowed) {
 // several columns (one row), and in larger parts.
 TEST(AssignmentTest, GatedPerRowMatchesBruteForce) {
   std::mt19937 random(17);
-  std::uniform_real_distribution<double> value(0.0, 10.0), gate(1.0, 4.0);
+  std::uniform_real_distribution<double> gate(1.0, 4.0);
   for (int trial = 0; trial < 200; ++trial) {
     const int rows = 1 + trial % 6;
     const int columns = 1 + (trial / 6) % 6;
-    Eigen::MatrixXd cost(rows, columns);
-    for (int r = 0; r < rows; ++r) {
-      for (int c = 0; c < columns; ++c) cost(r, c) = value(random);
-    }
+    const Eigen::MatrixXd cost = RandomCost(rows, columns, random);
     std::vector<double> gates(rows);
     for (double& g : gates) g = gate(random);
     const std::vector<int> column_of_row = SolveGatedAssignment(cost, gates);
