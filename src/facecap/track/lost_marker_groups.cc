@@ -113,4 +113,42 @@ LostMarkerGroups AssignLostMarkersByGroup(std::span<const Eigen::Vector3d> predi
   return result;
 }
 
+std::vector<int> AssignLonePoints(std::span<const Eigen::Vector3d> missing_predicted,
+                                  std::span<const char> may_take,
+                                  std::span<const Eigen::Vector3d> points, std::vector<char> taken,
+                                  std::span<const Eigen::Vector3d> free_before, double radius_mm,
+                                  double new_point_mm) {
+  const int missing = static_cast<int>(missing_predicted.size());
+  const int count = static_cast<int>(points.size());
+  if (static_cast<int>(may_take.size()) != missing || static_cast<int>(taken.size()) != count) {
+    throw BadInput("lone points", "expected a flag per missing marker and per point");
+  }
+  std::vector<int> point_of_marker(missing, -1);
+  const auto near = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double distance) {
+    return (a - b).squaredNorm() < distance * distance;
+  };
+  for (int m = 0; m < missing; ++m) {
+    if (!may_take[m]) continue;
+    int lone = -1, candidates = 0;
+    for (int p = 0; p < count; ++p) {
+      if (taken[p] || !near(points[p], missing_predicted[m], radius_mm)) continue;
+      ++candidates;
+      lone = p;
+    }
+    if (candidates != 1) continue;
+    const bool there_before = std::any_of(
+        free_before.begin(), free_before.end(),
+        [&](const Eigen::Vector3d& before) { return near(before, points[lone], new_point_mm); });
+    bool shared = false;
+    for (int o = 0; o < missing && !shared; ++o) {
+      shared =
+          o != m && point_of_marker[o] < 0 && near(points[lone], missing_predicted[o], radius_mm);
+    }
+    if (there_before || shared) continue;
+    point_of_marker[m] = lone;
+    taken[lone] = 1;
+  }
+  return point_of_marker;
+}
+
 }  // namespace facecap

@@ -58,4 +58,19 @@ LostMarkerGroups AssignLostMarkersByGroup(std::span<const Eigen::Vector3d> predi
                                           std::span<const int> current,
                                           const LostMarkerGroupOptions& options = {});
 
+// Lost markers that come back alone (TrackerOptions::lone_point_max_turn_deg_per_s). Over the
+// markers still missing, in turn (their predictions `missing_predicted`), each one that
+// `may_take` takes the only point not `taken` within radius_mm of its prediction, where that
+// point lies farther than new_point_mm from every point that no marker took in the last frame
+// (`free_before`: it has just appeared, not a lost neighbour's point nor a lasting spurious one)
+// and no other marker still missing is predicted within radius_mm of it (two markers lost
+// together may lie one spacing off, each nearer the other's point). Returns, per missing marker,
+// the index of its point in `points`, or -1. Positions in any one frame (the face frame in the
+// tracker).
+std::vector<int> AssignLonePoints(std::span<const Eigen::Vector3d> missing_predicted,
+                                  std::span<const char> may_take,
+                                  std::span<const Eigen::Vector3d> points, std::vector<char> taken,
+                                  std::span<const Eigen::Vector3d> free_before, double radius_mm,
+                                  double new_point_mm);
+
 }  // namespace facecap

@@ -98,6 +98,35 @@ TEST(LostMarkerGroupsTest, APointHeldOutsideTheGroupIsNotTaken) {
   EXPECT_EQ(groups.point_of_marker, (std::vector<int>{0, -1, 1}));
 }
 
+// A marker coming back alone takes the one point near its prediction that has just appeared;
+// not a point that lay free there in the last frame, nor one that another missing marker's
+// prediction is as near, nor one of two, nor a point already taken.
+TEST(LostMarkerGroupsTest, AMarkerComingBackAloneTakesTheNewPointNearIt) {
+  const std::vector<Eigen::Vector3d> predicted = {{0, 0, 770}, {40, 0, 770}};
+  const std::vector<Eigen::Vector3d> points = {{6, 0, 770}, {80, 0, 770}};
+  const std::vector<char> both = {1, 1};
+  const auto lone = [&](std::span<const Eigen::Vector3d> missing, std::span<const char> may_take,
+                        std::vector<char> taken, std::span<const Eigen::Vector3d> before) {
+    return AssignLonePoints(missing, may_take, points, std::move(taken), before, 9.0, 2.0);
+  };
+  EXPECT_EQ(lone(predicted, both, {0, 0}, {}), (std::vector<int>{0, -1}));
+  // Not allowed to take, or the point taken already.
+  EXPECT_EQ(lone(predicted, std::vector<char>{0, 1}, {0, 0}, {}), (std::vector<int>{-1, -1}));
+  EXPECT_EQ(lone(predicted, both, {1, 0}, {}), (std::vector<int>{-1, -1}));
+  // The point lay free there in the last frame.
+  EXPECT_EQ(lone(predicted, both, {0, 0}, std::vector<Eigen::Vector3d>{{6.5, 0, 770}}),
+            (std::vector<int>{-1, -1}));
+  // Another missing marker predicted within the radius of the point.
+  const std::vector<Eigen::Vector3d> neighbours = {{0, 0, 770}, {12, 0, 770}};
+  EXPECT_EQ(lone(neighbours, std::vector<char>{1, 0}, {0, 0}, {}), (std::vector<int>{-1, -1}));
+  // Two points near the prediction.
+  const std::vector<Eigen::Vector3d> two = {{6, 0, 770}, {-6, 0, 770}};
+  EXPECT_EQ(AssignLonePoints(predicted, both, two, {0, 0}, {}, 9.0, 2.0),
+            (std::vector<int>{-1, -1}));
+  EXPECT_THROW(AssignLonePoints(predicted, std::vector<char>{1}, points, {0, 0}, {}, 9.0, 2.0),
+               Error);
+}
+
 TEST(LostMarkerGroupsTest, RejectsOptionsThatCannotTellNeighboursApart) {
   LostMarkerGroupOptions options;
   options.min_assigned = 1;

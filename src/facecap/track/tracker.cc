@@ -8,6 +8,7 @@
 
 #include "facecap/geometry/horn_alignment.h"
 #include "facecap/geometry/robust_horn_alignment.h"
+#include "facecap/geometry/rotation.h"
 #include "facecap/util/error.h"
 
 namespace facecap {
@@ -804,52 +805,37 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       point_of_marker[m] = point;
       states[m] = point >= 0 ? TrackedMarkerState::kMeasured : TrackedMarkerState::kMissing;
     }
-    // Those still missing: the only free point near the prediction, while the head turns slowly
+    // Those still missing may come back alone, while the head turns slowly
     // (TrackerOptions::lone_point_max_turn_deg_per_s).
     if (history_.size() >= 2 && options_.lone_point_max_turn_deg_per_s > 0) {
       const GoodFrame& before = history_[history_.size() - 2];
-      const double turn_deg = Eigen::AngleAxisd(history_.back().rig_from_face.rotation *
-                                                before.rig_from_face.rotation.transpose())
-                                  .angle() *
-                              180 / std::numbers::pi;
+      const double turn_deg =
+          RotationAngleBetween(before.rig_from_face.RotationQuaternion(),
+                               history_.back().rig_from_face.RotationQuaternion()) *
+          180 / std::numbers::pi;
       const double interval_s =
           (history_.back().frame - before.frame) * options_.motion.cycle_time_s;
       if (turn_deg <= options_.lone_point_max_turn_deg_per_s * interval_s) {
-        std::vector<char> held(points, 0);
+        std::vector<int> missing;
+        std::vector<Eigen::Vector3d> missing_predicted, points_in_face;
+        std::vector<char> may_take, taken(points, 0);
         for (int m = 0; m < markers; ++m) {
-          if (point_of_marker[m] >= 0) held[point_of_marker[m]] = 1;
+          if (point_of_marker[m] >= 0) taken[point_of_marker[m]] = 1;
+          if (point_of_marker[m] >= 0 || on_single_view_ray[m]) continue;
+          missing.push_back(m);
+          missing_predicted.push_back(expected_in_face(m));
+          may_take.push_back(!history_.back().displacement_in_face[m] &&
+                             layout_.markers[m].group != kRigidGroup && !in_feature_polygon_[m]);
         }
-        const double radius = options_.recovery.candidate_radius_mm;
-        for (size_t k = 0; k < lost.size(); ++k) {
-          const int m = lost[k];
-          if (point_of_marker[m] >= 0 || in_feature_polygon_[m]) continue;
-          int lone = -1, near = 0;
-          for (size_t f = 0; f < free_points.size(); ++f) {
-            if (held[free_points[f]] || (free_in_face[f] - predicted_in_face[k]).norm() >= radius)
-              continue;
-            ++near;
-            lone = static_cast<int>(f);
-          }
-          if (near != 1) continue;
-          // A point that appears there: a marker coming back. One that lay free in the last frame
-          // too is not the marker's coming back (a lost neighbour's, or spurious).
-          const bool there_before = std::any_of(
-              prediction.distractors_in_face.begin(), prediction.distractors_in_face.end(),
-              [&](const Eigen::Vector3d& distractor) {
-                return (distractor - free_in_face[lone]).norm() < options_.distractor_radius_mm;
-              });
-          if (there_before) continue;
-          // Nor may another missing marker be predicted that near the point: two markers lost
-          // together (the chin's two) may lie one spacing off, each nearer the other's point.
-          bool shared = false;
-          for (int o = 0; o < markers && !shared; ++o) {
-            shared = o != m && point_of_marker[o] < 0 && !on_single_view_ray[o] &&
-                     (free_in_face[lone] - expected_in_face(o)).norm() < radius;
-          }
-          if (shared) continue;
-          point_of_marker[m] = free_points[lone];
-          held[free_points[lone]] = 1;
-          states[m] = TrackedMarkerState::kMeasured;
+        for (int p = 0; p < points; ++p) points_in_face.push_back(face_from_rig * points_in_rig[p]);
+        const std::vector<int> lone =
+            AssignLonePoints(missing_predicted, may_take, points_in_face, std::move(taken),
+                             prediction.distractors_in_face, options_.recovery.candidate_radius_mm,
+                             options_.distractor_radius_mm);
+        for (size_t k = 0; k < missing.size(); ++k) {
+          if (lone[k] < 0) continue;
+          point_of_marker[missing[k]] = lone[k];
+          states[missing[k]] = TrackedMarkerState::kMeasured;
         }
       }
     }
