@@ -8,7 +8,8 @@
 // fold's point, while its own lies beyond it. But markers lost together are off by nearly the
 // same vector. So their points are sought as a group: the offset that brings the most of the
 // group's predictions onto free points decides, and a chance match of one marker to its
-// neighbour's point explains only that one.
+// neighbour's point explains only that one. A marker that comes back alone takes a point only
+// where nothing else could hold it (AssignLonePoints).
 
 #include <Eigen/Core>
 #include <span>
