@@ -51,6 +51,7 @@ void RecoveryOptions::Check() const {
     throw BadInput(where + ": single_view_lid_radius_mm", "must be >= 0");
   if (max_candidates < 2) throw BadInput(where + ": max_candidates", "must be >= 2");
   mouth.Check();
+  mouth_winding.Check();
 }
 
 void TrackerOptions::Check() const {
@@ -837,6 +838,30 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
           point_of_marker[missing[k]] = lone[k];
           states[missing[k]] = TrackedMarkerState::kMeasured;
         }
+      }
+    }
+  }
+
+  // The mouth's markers keep their winding (mouth_winding.h): where the points given to them
+  // turn the mouth inside out, those not tracked through every frame of the history (just found
+  // again, the doubtful ones) are reported missing.
+  if (mouth_) {
+    std::vector<Eigen::Vector2d> now, neutral;
+    std::vector<int> found_again;
+    for (const int m : *mouth_) {
+      if (point_of_marker[m] < 0) continue;
+      now.push_back(in_plane(point_of_marker[m]));
+      neutral.push_back(ProjectOntoFacePlane(neutral_in_face_[m]));
+      if (!std::all_of(history_.begin(), history_.end(), [&](const GoodFrame& good) {
+            return good.displacement_in_face[m].has_value();
+          })) {
+        found_again.push_back(m);
+      }
+    }
+    if (!MouthKeepsItsWinding(now, neutral, options_.recovery.mouth_winding)) {
+      for (const int m : found_again) {
+        point_of_marker[m] = -1;
+        states[m] = TrackedMarkerState::kMissing;
       }
     }
   }

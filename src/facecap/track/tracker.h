@@ -67,6 +67,7 @@
 #include "facecap/track/lost_marker_groups.h"
 #include "facecap/track/marker_template.h"
 #include "facecap/track/motion_model.h"
+#include "facecap/track/mouth_winding.h"
 #include "facecap/track/point_registration.h"
 
 namespace facecap {
@@ -91,6 +92,8 @@ struct RecoveryOptions {
   // At most this many candidates, nearest first, per eye or mouth.
   int max_candidates = 8;
   MouthSearchOptions mouth;  // Its orientation is set from the template's neutral hexagon.
+  // The labelled mouth markers must wind as on the neutral face (mouth_winding.h).
+  MouthWindingOptions mouth_winding;
 
   void Check() const;  // Throws facecap::Error (kBadInput) naming the bad field.
 };
