@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "facecap/face/deformation.h"
 #include "facecap/pipeline/fitted_face_acquisition.h"
 #include "facecap/track/face_template.h"
 #include "facecap/util/error.h"
@@ -64,6 +65,7 @@ FrameSetProcessor::FrameSetProcessor(const Rig& rig, const FaceModel& model,
       reconstructor_(rig, options.reconstruction),
       tracker_(MarkerTemplateFromFaceModel(model), options.tracker),
       solver_(model, options.solver),
+      hidden_placement_(MarkerBasis(model), options.max_fitted_standard_error),
       parallel_(std::min<int>(options.threads, static_cast<int>(rig.cameras.size()))) {
   for (size_t c = 0; c < rig.cameras.size(); ++c) {
     detectors_.emplace_back(options.detector, options.calibrate_faint_weak);
@@ -268,14 +270,6 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
     result.solved = result.expression.solve.ok();
     if (result.solved) {
       previous_expression_ = result.expression;
-      const Eigen::VectorXd& fitted = result.expression.fitted_displacement_mm;
-      fitted_displacements.resize(markers);
-      for (int m = 0; m < markers; ++m) {
-        if (result.expression.weighed->marker_standard_error_per_mm[m] <=
-            options_.max_fitted_standard_error) {
-          fitted_displacements[m] = fitted.segment<3>(3 * m);
-        }
-      }
       for (const int m :
            MarkersFarFromTheFit(result.expression, displacements, options_.release_residual_mm)) {
         result.tracked.markers[m] = TrackedMarker{};
@@ -294,6 +288,16 @@ FrameSetResult FrameSetProcessor::Process(int frame, double time_s,
         }
       }
       AcquireAtTheFittedFace(result.expression, &result.tracked);
+      // The markers the frame measured, after the releases and the acquisitions above.
+      std::vector<std::optional<Eigen::Vector3d>> measured(markers);
+      for (int m = 0; m < markers; ++m) {
+        if (result.tracked.markers[m].valid()) {
+          measured[m] = result.tracked.markers[m].displacement_in_face;
+        }
+      }
+      fitted_displacements = hidden_placement_.Place(
+          result.expression.fitted_displacement_mm, result.expression.solve,
+          result.expression.weighed->marker_standard_error_per_mm, measured);
     }
     times_.solve_s += SecondsSince(start);
   }

@@ -21,6 +21,7 @@
 #include "facecap/face/face_model.h"
 #include "facecap/pipeline/expression_solver.h"
 #include "facecap/pipeline/head_pose_refinement.h"
+#include "facecap/pipeline/hidden_marker_placement.h"
 #include "facecap/pipeline/parallel_for.h"
 #include "facecap/pipeline/weak_pair_markers.h"
 #include "facecap/recon/reconstruction.h"
@@ -60,8 +61,10 @@ struct PipelineOptions {
   // the seen markers determine the muscles that move it. Measured on the standard take, the
   // prediction of a marker lost in the last frame is 0.42 mm from the truth (median; 1.44 mm at
   // the 90th percentile) so placed with an error under 3.2, against 1.68 (13.1) mm from its
-  // neighbours' motion; with an error above 10, 4-9 mm against 1.1-1.2. Infinite: every marker,
-  // 0: none (the neighbours' motion for all).
+  // neighbours' motion; with an error above 10, 4-9 mm against 1.1-1.2. A marker above it is
+  // placed where it was last measured, moved by the muscles determined since
+  // (hidden_marker_placement.h). Infinite: every marker at the fit's own place; 0: every marker
+  // moved from its last measurement.
   double max_fitted_standard_error = 3.0;
   // A marker the fitted face misses by more than this (mm), when it explains every other marker
   // within the solver's outlier_residual_mm, is reported missing and sought afresh
@@ -170,6 +173,7 @@ class FrameSetProcessor {
   Reconstructor reconstructor_;
   Tracker tracker_;
   ExpressionSolver solver_;
+  HiddenMarkerPlacement hidden_placement_;
   ParallelFor parallel_;
   StageTimes times_;
   // Per frame, reused.
