@@ -863,6 +863,11 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
         point_of_marker[m] = -1;
         states[m] = TrackedMarkerState::kMissing;
       }
+      // A hexagon recovery all of whose markers were reported missing again did not serve.
+      result.mouth_recovered =
+          result.mouth_recovered && std::any_of(mouth_->begin(), mouth_->end(), [&](int m) {
+            return states[m] == TrackedMarkerState::kRecovered;
+          });
     }
   }
 
