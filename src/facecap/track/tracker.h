@@ -166,9 +166,10 @@ struct TrackerOptions {
   // drifted while the marker was hidden can miss its point by 4-8 mm when it comes back (a brow
   // seen by one camera for a while on the standard take, whose muscles no seen marker shows), and
   // in a fast turn the points are the pieces of streaks, 5 mm off: without the limit, a few more
-  // returns within three frames on stress seeds 1-5, but such points taken. With it: 57 of 58
-  // returns on the standard take (56), 513 of 615 on the stress seeds (512), 13 more labels within
-  // 1.5 mm, none beyond it. 0: off.
+  // returns within three frames on stress seeds 1-5, but such points taken. With it, measured
+  // when it came in (before pipeline/hidden_marker_placement.h): 57 of 58 returns on the standard
+  // take (56), 513 of 615 on the stress seeds (512), 13 more labels within 1.5 mm, none beyond
+  // it. 0: off.
   double lone_point_max_turn_deg_per_s = 90;
 
   void Check() const;  // Throws facecap::Error (kBadInput) naming the bad field.
