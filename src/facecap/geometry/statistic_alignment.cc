@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "facecap/geometry/rotation.h"
 #include "facecap/util/error.h"
@@ -122,6 +124,35 @@ StatisticAlignment AlignStatisticNear(std::span<const Eigen::Vector3d> points_p,
   return Align(points_p, points_q, options, [&](const Rigid3& q_from_p) {
     return RotationAngleBetween(previous, q_from_p.RotationQuaternion());
   });
+}
+
+StatisticAlignment AlignStatisticOverlapping(std::span<const Eigen::Vector3d> points_p,
+                                             std::span<const Eigen::Vector3d> points_q,
+                                             const Rigid3& guess_q_from_p, double overlap_mm,
+                                             const StatisticAlignmentOptions& options) {
+  if (!(overlap_mm > 0) || !std::isfinite(overlap_mm)) {
+    throw BadInput("statistic method: overlap_mm",
+                   "must be finite and > 0 (got " + std::to_string(overlap_mm) + ")");
+  }
+  std::vector<Eigen::Vector3d> mapped_p;
+  mapped_p.reserve(points_p.size());
+  for (const Eigen::Vector3d& point_p : points_p) mapped_p.push_back(guess_q_from_p * point_p);
+  const double overlap2 = overlap_mm * overlap_mm;
+  std::vector<char> q_overlaps(points_q.size(), 0);
+  std::vector<Eigen::Vector3d> overlap_p, overlap_q;
+  for (size_t i = 0; i < points_p.size(); ++i) {
+    bool overlaps = false;
+    for (size_t j = 0; j < points_q.size(); ++j) {
+      if ((points_q[j] - mapped_p[i]).squaredNorm() > overlap2) continue;
+      overlaps = true;
+      q_overlaps[j] = 1;
+    }
+    if (overlaps) overlap_p.push_back(points_p[i]);
+  }
+  for (size_t j = 0; j < points_q.size(); ++j) {
+    if (q_overlaps[j]) overlap_q.push_back(points_q[j]);
+  }
+  return AlignStatisticNear(overlap_p, overlap_q, guess_q_from_p, options);
 }
 
 }  // namespace facecap

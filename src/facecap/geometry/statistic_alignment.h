@@ -53,4 +53,15 @@ StatisticAlignment AlignStatisticNear(std::span<const Eigen::Vector3d> points_p,
                                       const Rigid3& previous_q_from_p,
                                       const StatisticAlignmentOptions& options = {});
 
+// As AlignStatisticNear, on the parts of the two clouds that can be the same points: the points
+// of P that `guess_q_from_p` maps within `overlap_mm` of a point of Q, and the points of Q within
+// `overlap_mm` of a mapped point of P. A guess that misses every point by more than a match
+// radius (a pose extrapolated through a fast turn) still tells which parts can correspond,
+// whereas the moments of the whole clouds follow what one holds and the other does not: points
+// of P that Q lacks, and points of Q far from every point of P. Precondition: overlap_mm > 0.
+StatisticAlignment AlignStatisticOverlapping(std::span<const Eigen::Vector3d> points_p,
+                                             std::span<const Eigen::Vector3d> points_q,
+                                             const Rigid3& guess_q_from_p, double overlap_mm,
+                                             const StatisticAlignmentOptions& options = {});
+
 }  // namespace facecap

@@ -127,6 +127,53 @@ TEST(AlignStatistic, PreviousPoseDecidesBetweenSymmetricFits) {
   }
 }
 
+// A face-sized sheet of 48 markers, 20 mm apart, curved like a face (x across, y up, z out).
+std::vector<Eigen::Vector3d> FaceSheet() {
+  std::vector<Eigen::Vector3d> sheet;
+  for (int row = 0; row < 8; ++row) {
+    for (int column = 0; column < 6; ++column) {
+      const double x = -50.0 + 20.0 * column, y = -80.0 + 20.0 * row;
+      sheet.push_back({x, y, -0.006 * x * x - 0.002 * y * y});
+    }
+  }
+  return sheet;
+}
+
+TEST(AlignStatisticOverlapping, TakesTheMomentsOfWhatBothCloudsHold) {
+  // A head turned away: the cameras reconstruct the markers of one side of the face (x > 0), and
+  // four false points lie 150-400 mm off it; Eq. 2's guess is 7 deg and 8 mm off the truth.
+  const std::vector<Eigen::Vector3d> p = FaceSheet();
+  const Rigid3 truth =
+      Rigid3::FromRotationVector(Eigen::Vector3d(2.8, 0.1, -0.9), Eigen::Vector3d(-60, 13, 768));
+  std::vector<Eigen::Vector3d> q;
+  for (const Eigen::Vector3d& point : p) {
+    if (point.x() > 0) q.push_back(truth * point);
+  }
+  for (const Eigen::Vector3d& offset :
+       {Eigen::Vector3d(150, 20, 0), Eigen::Vector3d(-30, 200, 40), Eigen::Vector3d(0, -60, 400),
+        Eigen::Vector3d(120, 120, -150)}) {
+    q.push_back(truth.translation + offset);
+  }
+  const Rigid3 guess = truth * Rigid3::FromRotationVector(Eigen::Vector3d(0.0, 0.122, 0.0),
+                                                          Eigen::Vector3d(5, -4, 5));
+  ASSERT_GT(RotationAngleBetween(guess.RotationQuaternion(), truth.RotationQuaternion()),
+            6.9 * M_PI / 180);
+  const StatisticAlignment whole = AlignStatisticNear(p, q, guess);
+  ASSERT_TRUE(whole.ok()) << whole.message;
+  // The moments of every marker against every point: tens of degrees off (72 here).
+  EXPECT_GT(RotationAngleBetween(whole.q_from_p.RotationQuaternion(), truth.RotationQuaternion()),
+            20 * M_PI / 180);
+  // Markers 20 mm apart, the guess some 10 mm off at the sheet's edge: the overlap of 15 mm
+  // takes exactly the side both hold, whose moments give the pose exactly.
+  const StatisticAlignment overlapping = AlignStatisticOverlapping(p, q, guess, 15.0);
+  ASSERT_TRUE(overlapping.ok()) << overlapping.message;
+  EXPECT_LT((overlapping.q_from_p.rotation - truth.rotation).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((overlapping.q_from_p.translation - truth.translation).norm(), 1e-8);
+
+  EXPECT_THROW(AlignStatisticOverlapping(p, q, guess, 0.0), Error);
+  EXPECT_EQ(AlignStatisticOverlapping(p, q, guess, 1e-3).status, AlignmentStatus::kTooFewPoints);
+}
+
 TEST(AlignStatistic, ReportsEqualMoments) {
   // A regular octagon in the x-y plane with points above and below: two equal moments.
   std::vector<Eigen::Vector3d> p;
