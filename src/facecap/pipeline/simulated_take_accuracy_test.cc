@@ -79,13 +79,9 @@ TEST(SimulatedTakeAccuracy, TrackingMeetsTheIssueFiguresOnTheStandardTake) {
   EXPECT_LE(evaluation["muscles"]["mouth_open_rms"].get<double>(), 0.02);
 }
 
-// Stress seed 14: every lip marker lost through the fast turn at frames 269-272 while the mouth
-// closed from 20 to 8 mm, the upper lip's predictions fell on the lower lip's points, and the
-// lips took each other's points at frame 273 (3 swapped samples) until the tracker came to check
-// the mouth's winding (track/mouth_winding.h). Issue 8's stress figures: at most 1% of the
-// frames discarded, no identity swap, and each case and both recoveries exercised.
-TEST(SimulatedTakeAccuracy, StressSeed14KeepsEveryIdentity) {
-  const TrackedTake tracked = SimulateTrackEvaluate("--preset stress --seed 14");
+// Issue 8's stress figures: at most 1% of the frames discarded, no identity swap, and each case
+// and both recoveries exercised.
+void ExpectIssue8StressFigures(const TrackedTake& tracked) {
   ASSERT_FALSE(tracked.evaluation.is_null());
   EXPECT_LE(tracked.summary["discarded_frames"].get<int>(), 3);
   EXPECT_EQ(tracked.evaluation["labels"]["identity_swaps"].get<int>(), 0)
@@ -95,6 +91,21 @@ TEST(SimulatedTakeAccuracy, StressSeed14KeepsEveryIdentity) {
   }
   EXPECT_GT(tracked.summary["recoveries"]["eye"].get<int>(), 0);
   EXPECT_GT(tracked.summary["recoveries"]["mouth"].get<int>(), 0);
+}
+
+// The preset's own seed: Case 3 serves the blurred peak of the second fast turn (frame 157),
+// where the statistic method's moments of every marker against every point were 50 deg off
+// (AlignStatisticOverlapping takes those of the parts that can correspond).
+TEST(SimulatedTakeAccuracy, StressTakeExercisesEveryCase) {
+  ExpectIssue8StressFigures(SimulateTrackEvaluate("--preset stress"));
+}
+
+// Stress seed 14: every lip marker lost through the fast turn at frames 269-272 while the mouth
+// closed from 20 to 8 mm, the upper lip's predictions fell on the lower lip's points, and the
+// lips took each other's points at frame 273 (3 swapped samples) until the tracker came to check
+// the mouth's winding and the lips' order up and down (track/mouth_winding.h).
+TEST(SimulatedTakeAccuracy, StressSeed14KeepsEveryIdentity) {
+  ExpectIssue8StressFigures(SimulateTrackEvaluate("--preset stress --seed 14"));
 }
 
 }  // namespace

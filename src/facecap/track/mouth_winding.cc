@@ -17,14 +17,26 @@ void MouthWindingOptions::Check() const {
   if (!(min_neutral_area_mm2 > 0) || !std::isfinite(min_neutral_area_mm2)) {
     throw BadInput(where + ": min_neutral_area_mm2", "must be finite and > 0");
   }
+  if (!(min_lip_gap_share >= 0) || !std::isfinite(min_lip_gap_share)) {
+    throw BadInput(where + ": min_lip_gap_share",
+                   "must be finite and >= 0 (0: any gap the same way up)");
+  }
 }
 
 bool MouthKeepsItsWinding(std::span<const Eigen::Vector2d> now,
-                          std::span<const Eigen::Vector2d> neutral,
+                          std::span<const Eigen::Vector2d> neutral, std::span<const int> lip_of,
                           const MouthWindingOptions& options) {
-  if (now.size() != neutral.size()) {
+  if (now.size() != neutral.size() || (!lip_of.empty() && lip_of.size() != now.size())) {
     throw BadInput("mouth winding", std::to_string(now.size()) + " positions now, " +
-                                        std::to_string(neutral.size()) + " neutral");
+                                        std::to_string(neutral.size()) + " neutral, " +
+                                        std::to_string(lip_of.size()) + " lips");
+  }
+  for (size_t i = 0; i < lip_of.size(); ++i) {
+    for (size_t j = i + 1; j < lip_of.size(); ++j) {
+      if (lip_of[i] * lip_of[j] != -1) continue;
+      const double neutral_gap = neutral[i].y() - neutral[j].y();
+      if (!((now[i].y() - now[j].y()) / neutral_gap >= options.min_lip_gap_share)) return false;
+    }
   }
   if (now.size() < 3) return true;
   const double neutral_area = 0.5 * TwiceSignedArea(neutral);

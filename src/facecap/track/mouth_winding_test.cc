@@ -41,8 +41,35 @@ TEST(MouthWinding, RejectsLipsGivenEachOthersPoints) {
   EXPECT_TRUE(MouthKeepsItsWinding(closer, neutral));
 }
 
+TEST(MouthWinding, KeepsTheLipsInTheirOrderUpAndDown) {
+  using Points = std::vector<Eigen::Vector2d>;
+  // Stress seed 14, frame 273 as Case 3 serves it: the upper lip's left marker on the lower lip's
+  // left point, the lower lip's right marker on its own: two markers, no area, one lip's height.
+  const Points neutral = {kNeutral[1], kNeutral[5]};
+  const std::vector<int> lips = {1, -1};
+  EXPECT_FALSE(MouthKeepsItsWinding(Points{{10, -7.3}, kNeutral[5]}, neutral, lips));
+  // Not told the lips, the function cannot see it.
+  EXPECT_TRUE(MouthKeepsItsWinding(Points{{10, -7.3}, kNeutral[5]}, neutral));
+  // The other way up.
+  EXPECT_FALSE(MouthKeepsItsWinding(Points{kNeutral[5], kNeutral[1]}, neutral, lips));
+  // The jaw dropped, or the lips pressed to half their gap: kept.
+  EXPECT_TRUE(MouthKeepsItsWinding(Points{kNeutral[1], {10, -25}}, neutral, lips));
+  EXPECT_TRUE(MouthKeepsItsWinding(Points{{10, -1}, {10, -4.75}}, neutral, lips));
+  // A corner is not compared: a smile raises it above the upper lip's markers.
+  EXPECT_TRUE(MouthKeepsItsWinding(Points{{24, 2}, kNeutral[5]}, Points{kNeutral[0], kNeutral[5]},
+                                   std::vector<int>{0, -1}));
+  // Among more markers, one pair out of order is enough.
+  const std::vector<int> all_lips = {0, 1, 1, 0, -1, -1};
+  Points open = kNeutral;
+  for (int v : {4, 5}) open[v].y() -= 20;
+  EXPECT_TRUE(MouthKeepsItsWinding(open, kNeutral, all_lips));
+  open[1].y() = -27.5;  // The upper lip's left marker on the dropped lower lip.
+  EXPECT_FALSE(MouthKeepsItsWinding(open, kNeutral, all_lips));
+  EXPECT_THROW(MouthKeepsItsWinding(open, kNeutral, lips), Error);
+}
+
 TEST(MouthWinding, LeavesUndecidedWhatTooFewOrNearlyCollinearMarkersShow) {
-  // Two markers: no area at all.
+  // Two markers of one lip: no area and no height to compare.
   EXPECT_TRUE(MouthKeepsItsWinding(std::vector<Eigen::Vector2d>{kNeutral[5], kNeutral[4]},
                                    std::vector<Eigen::Vector2d>{kNeutral[1], kNeutral[2]}));
   // A corner and the upper lip enclose 30 mm^2 on the neutral face: noise decides their winding.
@@ -51,7 +78,7 @@ TEST(MouthWinding, LeavesUndecidedWhatTooFewOrNearlyCollinearMarkersShow) {
   EXPECT_TRUE(MouthKeepsItsWinding(flipped, neutral));
   MouthWindingOptions strict;
   strict.min_neutral_area_mm2 = 10;
-  EXPECT_FALSE(MouthKeepsItsWinding(flipped, neutral, strict));
+  EXPECT_FALSE(MouthKeepsItsWinding(flipped, neutral, {}, strict));
 }
 
 TEST(MouthWinding, RejectsBadInput) {
@@ -62,6 +89,9 @@ TEST(MouthWinding, RejectsBadInput) {
   EXPECT_THROW(options.Check(), Error);
   options = {};
   options.min_neutral_area_mm2 = 0;
+  EXPECT_THROW(options.Check(), Error);
+  options = {};
+  options.min_lip_gap_share = -1;
   EXPECT_THROW(options.Check(), Error);
 }
 

@@ -65,6 +65,9 @@ void TrackerOptions::Check() const {
   eye_status.Check();
   const std::string where = "tracker options";
   if (!(match_radius_mm > 0)) throw BadInput(where + ": match_radius_mm", "must be > 0");
+  if (!(statistic_overlap_mm > 0) || !std::isfinite(statistic_overlap_mm)) {
+    throw BadInput(where + ": statistic_overlap_mm", "must be finite and > 0");
+  }
   if (!(distractor_radius_mm >= 0 && distractor_radius_mm < match_radius_mm)) {
     throw BadInput(where + ": distractor_radius_mm", "must be in [0, match_radius_mm) (0: off)");
   }
@@ -456,23 +459,39 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     };
     outcome = match_under_triangle(
         FindLargestCongruentTriangle(rigid_in_face, points_in_rig, options_.triangle));
-    // Case 3: the statistic method, refined by assignment ICP.
+    // Case 3: the statistic method, refined by assignment ICP: on the whole clouds first (the
+    // paper's, whatever the motion: a jump of 30 mm), then on the parts of them that Eq. 2's pose
+    // overlaps (TrackerOptions::statistic_overlap_mm: most of the face unseen or false points).
     const auto statistic_case = [&] {
       CaseOutcome statistic_outcome;
       if (points < 4) {
         statistic_outcome.message = "fewer than 4 points";
         return statistic_outcome;
       }
-      const StatisticAlignment statistic = AlignStatisticNear(
-          held_in_face, points_in_rig, prediction.rig_from_face, options_.statistic);
-      if (!statistic.ok()) {
-        statistic_outcome.message = "statistic method: " + statistic.message;
-        return statistic_outcome;
+      std::string messages;
+      for (const bool overlapping : {false, true}) {
+        const StatisticAlignment statistic =
+            overlapping
+                ? AlignStatisticOverlapping(held_in_face, points_in_rig, prediction.rig_from_face,
+                                            options_.statistic_overlap_mm, options_.statistic)
+                : AlignStatisticNear(held_in_face, points_in_rig, prediction.rig_from_face,
+                                     options_.statistic);
+        messages += overlapping ? "; on the overlap: " : "whole clouds: ";
+        if (!statistic.ok()) {
+          messages += "statistic method: " + statistic.message;
+          continue;
+        }
+        const AssignmentIcpResult icp = RegisterByAssignment(
+            held_in_face, points_in_rig, statistic.q_from_p, options_.statistic_icp);
+        if (!icp.ok) {
+          messages += "ICP from the statistic pose: " + icp.message;
+          continue;
+        }
+        statistic_outcome = match_under(icp.rig_from_face);
+        if (statistic_outcome.ok) return statistic_outcome;
+        messages += statistic_outcome.message;
       }
-      const AssignmentIcpResult icp = RegisterByAssignment(
-          held_in_face, points_in_rig, statistic.q_from_p, options_.statistic_icp);
-      if (icp.ok) return match_under(icp.rig_from_face);
-      statistic_outcome.message = "ICP from the statistic pose: " + icp.message;
+      statistic_outcome.message = messages;
       return statistic_outcome;
     };
     // Last, Case 2 on NOTES.md 4.2's own reference set, the labelled markers, here every marker:
@@ -847,18 +866,21 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
   // again, the doubtful ones) are reported missing.
   if (mouth_) {
     std::vector<Eigen::Vector2d> now, neutral;
-    std::vector<int> found_again;
-    for (const int m : *mouth_) {
+    std::vector<int> lip_of, found_again;
+    for (int v = 0; v < 6; ++v) {
+      const int m = (*mouth_)[v];
       if (point_of_marker[m] < 0) continue;
       now.push_back(in_plane(point_of_marker[m]));
       neutral.push_back(ProjectOntoFacePlane(neutral_in_face_[m]));
+      // The hexagon's A, B on one lip, C a corner, D, E on the other lip, F a corner.
+      lip_of.push_back(v < 2 ? 1 : (v == 3 || v == 4) ? -1 : 0);
       if (!std::all_of(history_.begin(), history_.end(), [&](const GoodFrame& good) {
             return good.displacement_in_face[m].has_value();
           })) {
         found_again.push_back(m);
       }
     }
-    if (!MouthKeepsItsWinding(now, neutral, options_.recovery.mouth_winding)) {
+    if (!MouthKeepsItsWinding(now, neutral, lip_of, options_.recovery.mouth_winding)) {
       for (const int m : found_again) {
         point_of_marker[m] = -1;
         states[m] = TrackedMarkerState::kMissing;

@@ -12,13 +12,15 @@
 //          labelled frame (Eq. 2 multiplies a position's noise by about 3), and the points no
 //          marker took then are expected again as distractors in the same assignment;
 //  Case 2: when the match count is below the threshold, the pose from the largest congruent
-//          triangle between the template's rigid markers and the points, then match again; when
-//          that fails, the same between every marker (the paper's reference set, the labelled
-//          markers, NOTES.md 4.2, with those lost before the last labelled frame) and the
-//          points, with a support of the match threshold; Cases 2 and 3 take the markers where
-//          they were in the last labelled frame (Eq. 2 has just failed);
-//  Case 3: when that fails too, the pose from the statistic method (refined by assignment ICP,
-//          point_registration.h), then match again;
+//          triangle between the template's rigid markers and the points, then match again;
+//          Cases 2 and 3 take the markers where they were in the last labelled frame (Eq. 2 has
+//          just failed);
+//  Case 3: when that fails too, the pose from the statistic method on the whole clouds of the
+//          markers and the points, then on the parts of them that Eq. 2's pose overlaps (each
+//          refined by assignment ICP, point_registration.h), then match again; when that fails,
+//          Case 2 between every marker (the paper's reference set, the labelled markers,
+//          NOTES.md 4.2, with those lost before the last labelled frame) and the points, with a
+//          support of the match threshold;
 //  otherwise the frame is discarded and tracking goes on from the last good state.
 // A case is accepted only when its match count reaches the threshold and Horn's method fits its
 // matched rigid markers; markers it left unmatched are matched again under the pose Horn's
@@ -113,6 +115,14 @@ struct TrackerOptions {
     return options;
   }();
   StatisticAlignmentOptions statistic;
+  // Where the whole clouds give Case 3 no pose, it takes the moments of the markers that Eq. 2's
+  // pose puts within this distance of a point and of the points within it of a marker
+  // (AlignStatisticOverlapping): at a fast turn's
+  // blurred peak the cameras reconstruct some 20 of the 48 markers, and the stress takes' false
+  // points lie up to 400 mm from the face, so that the moments of every marker against every
+  // point missed the head's rotation by 50 deg (stress seed 1, frame 157), while Eq. 2's pose,
+  // some 7 deg off there, tells which parts of the two clouds can be the same markers.
+  double statistic_overlap_mm = 15.0;
   AssignmentIcpOptions statistic_icp;
   RecoveryOptions recovery;
   // Markers lost before the last labelled frame, re-acquired as groups (lost_marker_groups.h).
