@@ -4,6 +4,7 @@
 #include <string>
 
 #include "facecap/geometry/convex_polygon.h"
+#include "facecap/track/feature_order.h"
 #include "facecap/util/error.h"
 
 namespace facecap {
@@ -31,12 +32,8 @@ bool MouthKeepsItsWinding(std::span<const Eigen::Vector2d> now,
                                         std::to_string(neutral.size()) + " neutral, " +
                                         std::to_string(lip_of.size()) + " lips");
   }
-  for (size_t i = 0; i < lip_of.size(); ++i) {
-    for (size_t j = i + 1; j < lip_of.size(); ++j) {
-      if (lip_of[i] * lip_of[j] != -1) continue;
-      const double neutral_gap = neutral[i].y() - neutral[j].y();
-      if (!((now[i].y() - now[j].y()) / neutral_gap >= options.min_lip_gap_share)) return false;
-    }
+  if (!lip_of.empty() && !KeepsOrderUpAndDown(now, neutral, lip_of, options.min_lip_gap_share)) {
+    return false;
   }
   if (now.size() < 3) return true;
   const double neutral_area = 0.5 * TwiceSignedArea(neutral);

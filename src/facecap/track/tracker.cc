@@ -9,6 +9,7 @@
 #include "facecap/geometry/horn_alignment.h"
 #include "facecap/geometry/robust_horn_alignment.h"
 #include "facecap/geometry/rotation.h"
+#include "facecap/track/feature_order.h"
 #include "facecap/util/error.h"
 
 namespace facecap {
@@ -46,6 +47,9 @@ constexpr int kNeighbours = 4;
 void RecoveryOptions::Check() const {
   const std::string where = "recovery options";
   if (!(candidate_radius_mm > 0)) throw BadInput(where + ": candidate_radius_mm", "must be > 0");
+  if (!(min_lid_gap_share >= 0) || !std::isfinite(min_lid_gap_share)) {
+    throw BadInput(where + ": min_lid_gap_share", "must be finite and >= 0");
+  }
   if (!(canthus_radius_mm > 0)) throw BadInput(where + ": canthus_radius_mm", "must be > 0");
   if (!(single_view_lid_radius_mm >= 0))
     throw BadInput(where + ": single_view_lid_radius_mm", "must be >= 0");
@@ -861,6 +865,11 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     }
   }
 
+  const auto tracked_through_history = [&](int m) {
+    return std::all_of(history_.begin(), history_.end(), [&](const GoodFrame& good) {
+      return good.displacement_in_face[m].has_value();
+    });
+  };
   // The mouth's markers keep their winding (mouth_winding.h): where the points given to them
   // turn the mouth inside out, those not tracked through every frame of the history (just found
   // again, the doubtful ones) are reported missing.
@@ -874,11 +883,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       neutral.push_back(ProjectOntoFacePlane(neutral_in_face_[m]));
       // The hexagon's A, B on one lip, C a corner, D, E on the other lip, F a corner.
       lip_of.push_back(v < 2 ? 1 : (v == 3 || v == 4) ? -1 : 0);
-      if (!std::all_of(history_.begin(), history_.end(), [&](const GoodFrame& good) {
-            return good.displacement_in_face[m].has_value();
-          })) {
-        found_again.push_back(m);
-      }
+      if (!tracked_through_history(m)) found_again.push_back(m);
     }
     if (!MouthKeepsItsWinding(now, neutral, lip_of, options_.recovery.mouth_winding)) {
       for (const int m : found_again) {
@@ -890,6 +895,27 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
           result.mouth_recovered && std::any_of(mouth_->begin(), mouth_->end(), [&](int m) {
             return states[m] == TrackedMarkerState::kRecovered;
           });
+    }
+  }
+
+  // The canthi stay above the lower lid (feature_order.h).
+  for (int e = 0; e < 2; ++e) {
+    if (!eyes_[e]) continue;
+    const EyeMarkers& eye = *eyes_[e];
+    std::vector<Eigen::Vector2d> now, neutral;
+    std::vector<int> side_of, doubtful;
+    for (const auto& [m, side] : {std::pair{eye.inner_canthus, 1}, std::pair{eye.outer_canthus, 1},
+                                  std::pair{eye.lower_lid, -1}}) {
+      if (point_of_marker[m] < 0) continue;
+      now.push_back(in_plane(point_of_marker[m]));
+      neutral.push_back(ProjectOntoFacePlane(neutral_in_face_[m]));
+      side_of.push_back(side);
+      if (m == eye.lower_lid || !tracked_through_history(m)) doubtful.push_back(m);
+    }
+    if (KeepsOrderUpAndDown(now, neutral, side_of, options_.recovery.min_lid_gap_share)) continue;
+    for (const int m : doubtful) {
+      point_of_marker[m] = -1;
+      states[m] = TrackedMarkerState::kMissing;
     }
   }
 

@@ -96,6 +96,12 @@ struct RecoveryOptions {
   MouthSearchOptions mouth;  // Its orientation is set from the template's neutral hexagon.
   // The labelled mouth markers must wind as on the neutral face (mouth_winding.h).
   MouthWindingOptions mouth_winding;
+  // Each canthus with a point lies above the lower lid's by at least this share of their neutral
+  // gap (feature_order.h): else the lower lid, and the eye's markers just found again, are
+  // reported missing. A lid point 6.7 mm off (a wrong two-view point) carried the lower lid's
+  // prediction onto the outer canthus's point the next frame (stress seed 1, frames 92-93). Zero:
+  // a closing eye may raise the lower lid to within a millimetre of the canthi, never above.
+  double min_lid_gap_share = 0.0;
 
   void Check() const;  // Throws facecap::Error (kBadInput) naming the bad field.
 };
