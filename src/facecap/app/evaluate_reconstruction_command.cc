@@ -45,6 +45,11 @@ void AddEvaluateReconstructionCommand(CLI::App& app) {
                    "then rejected (px)")
       ->capture_default_str();
   command
+      ->add_option("--max-pair-isolation", args->options.reconstruction.max_pair_isolation_mm,
+                   "a point of two views farther than this from every other point is dropped, in "
+                   "frames of 20 points or more (mm; 0: off)")
+      ->capture_default_str();
+  command
       ->add_option("--point-match-mm", args->options.evaluation.point_match_mm,
                    "a point matches a truth marker within this distance")
       ->capture_default_str();

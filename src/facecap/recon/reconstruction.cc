@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
+#include <string>
 
 #include "facecap/util/error.h"
 
@@ -11,6 +13,13 @@ namespace facecap {
 void ReconstructionOptions::Check() const {
   correspondence.Check();
   triangulation.Check();
+  if (!(max_pair_isolation_mm >= 0) || !std::isfinite(max_pair_isolation_mm)) {
+    throw BadInput("reconstruction options: max_pair_isolation_mm",
+                   "must be finite and >= 0 (0: off)");
+  }
+  if (min_points_for_isolation < 2) {
+    throw BadInput("reconstruction options: min_points_for_isolation", "must be at least 2");
+  }
 }
 
 namespace {
@@ -128,6 +137,40 @@ void Reconstructor::EvaluateNearTriples(ReconstructionCounts* counts) {
   }
 }
 
+void Reconstructor::DropIsolatedPairs(FrameReconstruction* frame) {
+  std::vector<ReconstructedPoint>& points = frame->points;
+  const int point_count = static_cast<int>(points.size());
+  const double limit2 = options_.max_pair_isolation_mm * options_.max_pair_isolation_mm;
+  kept_index_.assign(point_count, 0);
+  int kept = 0;
+  for (int i = 0; i < point_count; ++i) {
+    bool isolated = points[i].view_count == 2;
+    for (int j = 0; isolated && j < point_count; ++j) {
+      isolated =
+          j == i || (points[j].position_in_rig - points[i].position_in_rig).squaredNorm() > limit2;
+    }
+    kept_index_[i] = isolated ? -1 : kept++;
+  }
+  if (kept == point_count) return;
+  frame->counts.isolated_pairs = point_count - kept;
+  kept_views_.clear();
+  for (int i = 0; i < point_count; ++i) {
+    if (kept_index_[i] < 0) continue;
+    ReconstructedPoint point = points[i];
+    const std::span<const ViewRef> views = frame->ViewsOf(point);
+    point.first_view = static_cast<int>(kept_views_.size());
+    kept_views_.insert(kept_views_.end(), views.begin(), views.end());
+    points[kept_index_[i]] = point;
+    decided_by_cost_[kept_index_[i]] = decided_by_cost_[i];
+  }
+  points.resize(kept);
+  decided_by_cost_.resize(kept);
+  frame->views.swap(kept_views_);
+  for (int& point : point_of_node_) {
+    if (point >= 0) point = kept_index_[point];
+  }
+}
+
 void Reconstructor::Reconstruct(std::span<const std::vector<Eigen::Vector2d>> pixels_per_camera,
                                 FrameReconstruction* frame) {
   search_.SetDetections(pixels_per_camera);
@@ -174,6 +217,10 @@ void Reconstructor::Reconstruct(std::span<const std::vector<Eigen::Vector2d>> pi
     }
   }
 
+  if (options_.max_pair_isolation_mm > 0 &&
+      static_cast<int>(frame->points.size()) >= options_.min_points_for_isolation) {
+    DropIsolatedPairs(frame);
+  }
   counts.points = static_cast<int>(frame->points.size());
   counts.resolved_by_cost =
       static_cast<int>(std::count(decided_by_cost_.begin(), decided_by_cost_.end(), 1));

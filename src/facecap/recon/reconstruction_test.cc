@@ -353,6 +353,59 @@ TEST(Reconstruction, WithNoiseMatchesTriangulatingTheTrueCorrespondences) {
   }
 }
 
+TEST(Reconstruction, APairFarFromEveryOtherPointIsDropped) {
+  const Rig rig = MakePaperRig();
+  FacePointsSceneOptions scene_options;
+  scene_options.occluded_fraction = 0;
+  FacePointsScene scene = MakeFacePointsScene(rig, scene_options);
+  // Two markers each seen by camera 0 or 1 alone and on each other's epipolar lines
+  // triangulate where neither is: here, 250 mm in front of the face towards camera 0, imaged by
+  // cameras 0 and 1 only.
+  const Eigen::Vector3d target = StandardRigTargetInRig(rig);
+  const Eigen::Vector3d ghost = target + 250 * (rig.cameras[0].CenterInRig() - target).normalized();
+  // And a marker near the face that only cameras 0 and 1 see: a pair that is not isolated.
+  const Eigen::Vector3d pair_marker = scene.markers_in_rig[0] + Eigen::Vector3d(0, 0, -8);
+  double ghost_to_face = 1e9;
+  for (const Eigen::Vector3d& marker : scene.markers_in_rig) {
+    ghost_to_face = std::min(ghost_to_face, (marker - ghost).norm());
+  }
+  ASSERT_GT(ghost_to_face, ReconstructionOptions().max_pair_isolation_mm);
+  const int pair_marker_id = static_cast<int>(scene.markers_in_rig.size());
+  for (int camera : {0, 1}) {
+    for (const auto& [point, id] : {std::pair{ghost, -1}, std::pair{pair_marker, pair_marker_id}}) {
+      const std::optional<Eigen::Vector2d> pixel = rig.cameras[camera].Project(point);
+      ASSERT_TRUE(pixel.has_value());
+      scene.pixels[camera].push_back(*pixel);
+      scene.marker_of_detection[camera].push_back(id);
+    }
+  }
+  const auto point_near = [](const FrameReconstruction& frame, const Eigen::Vector3d& where) {
+    return std::any_of(frame.points.begin(), frame.points.end(), [&](const ReconstructedPoint& p) {
+      return (p.position_in_rig - where).norm() < 1e-6;
+    });
+  };
+
+  Reconstructor reconstructor(rig);
+  const FrameReconstruction frame = reconstructor.Reconstruct(scene.pixels);
+  EXPECT_EQ(frame.points.size(), scene.markers_in_rig.size() + 1);
+  EXPECT_FALSE(point_near(frame, ghost));
+  EXPECT_TRUE(point_near(frame, pair_marker));
+  EXPECT_EQ(frame.counts.isolated_pairs, 1);
+  EXPECT_EQ(frame.counts.dropped_detections, 2);  // The ghost's two detections are free again.
+  // The points left keep their own views: each images one marker.
+  for (const ReconstructedPoint& point : frame.points) EXPECT_GE(MarkerOf(scene, frame, point), 0);
+
+  // Turned off, or in a frame of fewer points than asked (a fast turn's peak), the pair stays.
+  ReconstructionOptions off;
+  off.max_pair_isolation_mm = 0;
+  EXPECT_TRUE(point_near(Reconstructor(rig, off).Reconstruct(scene.pixels), ghost));
+  ReconstructionOptions sparse;
+  sparse.min_points_for_isolation = static_cast<int>(scene.markers_in_rig.size()) + 3;
+  const FrameReconstruction sparse_frame = Reconstructor(rig, sparse).Reconstruct(scene.pixels);
+  EXPECT_TRUE(point_near(sparse_frame, ghost));
+  EXPECT_EQ(sparse_frame.counts.isolated_pairs, 0);
+}
+
 TEST(Reconstruction, RejectsMalformedInput) {
   const Rig rig = MakePaperRig();
   Reconstructor reconstructor(rig);
@@ -374,6 +427,12 @@ TEST(Reconstruction, RejectsMalformedInput) {
   EXPECT_THROW(Reconstructor(rig, options), Error);
   options = {};
   options.triangulation.max_reprojection_px = -1;
+  EXPECT_THROW(Reconstructor(rig, options), Error);
+  options = {};
+  options.max_pair_isolation_mm = -1;
+  EXPECT_THROW(Reconstructor(rig, options), Error);
+  options = {};
+  options.min_points_for_isolation = 1;
   EXPECT_THROW(Reconstructor(rig, options), Error);
   EXPECT_THROW(Reconstructor(FirstCameras(rig, 1)), Error);
 }
