@@ -902,6 +902,7 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
   for (int e = 0; e < 2; ++e) {
     if (!eyes_[e]) continue;
     const EyeMarkers& eye = *eyes_[e];
+    const int eye_markers[] = {eye.inner_canthus, eye.outer_canthus, eye.upper_lid, eye.lower_lid};
     std::vector<Eigen::Vector2d> now, neutral;
     std::vector<int> side_of, doubtful;
     for (const auto& [m, side] : {std::pair{eye.inner_canthus, 1}, std::pair{eye.outer_canthus, 1},
@@ -917,6 +918,11 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
       point_of_marker[m] = -1;
       states[m] = TrackedMarkerState::kMissing;
     }
+    // An eye recovery all of whose markers were reported missing again did not serve.
+    result.eye_recovered[e] =
+        result.eye_recovered[e] &&
+        std::any_of(std::begin(eye_markers), std::end(eye_markers),
+                    [&](int m) { return states[m] == TrackedMarkerState::kRecovered; });
   }
 
   result.rig_from_face = rig_from_face;
