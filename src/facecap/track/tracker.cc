@@ -865,64 +865,60 @@ TrackedFrame Tracker::Evaluate(int frame, double time_s,
     }
   }
 
-  const auto tracked_through_history = [&](int m) {
-    return std::all_of(history_.begin(), history_.end(), [&](const GoodFrame& good) {
-      return good.displacement_in_face[m].has_value();
-    });
-  };
-  // The mouth's markers keep their winding (mouth_winding.h): where the points given to them
-  // turn the mouth inside out, those not tracked through every frame of the history (just found
-  // again, the doubtful ones) are reported missing.
-  if (mouth_) {
-    std::vector<Eigen::Vector2d> now, neutral;
-    std::vector<int> lip_of, found_again;
-    for (int v = 0; v < 6; ++v) {
-      const int m = (*mouth_)[v];
-      if (point_of_marker[m] < 0) continue;
-      now.push_back(in_plane(point_of_marker[m]));
-      neutral.push_back(ProjectOntoFacePlane(neutral_in_face_[m]));
-      // The hexagon's A, B on one lip, C a corner, D, E on the other lip, F a corner.
-      lip_of.push_back(v < 2 ? 1 : (v == 3 || v == 4) ? -1 : 0);
-      if (!tracked_through_history(m)) found_again.push_back(m);
-    }
-    if (!MouthKeepsItsWinding(now, neutral, lip_of, options_.recovery.mouth_winding)) {
-      for (const int m : found_again) {
-        point_of_marker[m] = -1;
-        states[m] = TrackedMarkerState::kMissing;
-      }
-      // A hexagon recovery all of whose markers were reported missing again did not serve.
-      result.mouth_recovered =
-          result.mouth_recovered && std::any_of(mouth_->begin(), mouth_->end(), [&](int m) {
-            return states[m] == TrackedMarkerState::kRecovered;
-          });
-    }
-  }
-
-  // The canthi stay above the lower lid (feature_order.h).
-  for (int e = 0; e < 2; ++e) {
-    if (!eyes_[e]) continue;
-    const EyeMarkers& eye = *eyes_[e];
-    const int eye_markers[] = {eye.inner_canthus, eye.outer_canthus, eye.upper_lid, eye.lower_lid};
-    std::vector<Eigen::Vector2d> now, neutral;
+  // The mouth's and the eyes' markers keep their order (mouth_winding.h, feature_order.h): where
+  // the points given to them break it, the doubtful ones are reported missing, and a recovery
+  // all of whose markers were so reported did not serve.
+  struct FeaturePoints {
+    std::vector<Eigen::Vector2d> now, neutral;  // Face plane, of the markers with a point.
     std::vector<int> side_of, doubtful;
-    for (const auto& [m, side] : {std::pair{eye.inner_canthus, 1}, std::pair{eye.outer_canthus, 1},
-                                  std::pair{eye.lower_lid, -1}}) {
-      if (point_of_marker[m] < 0) continue;
-      now.push_back(in_plane(point_of_marker[m]));
-      neutral.push_back(ProjectOntoFacePlane(neutral_in_face_[m]));
-      side_of.push_back(side);
-      if (m == eye.lower_lid || !tracked_through_history(m)) doubtful.push_back(m);
-    }
-    if (KeepsOrderUpAndDown(now, neutral, side_of, options_.recovery.min_lid_gap_share)) continue;
-    for (const int m : doubtful) {
+  };
+  const auto add_point = [&](FeaturePoints& feature, int m, int side, bool doubtful) {
+    if (point_of_marker[m] < 0) return;
+    feature.now.push_back(in_plane(point_of_marker[m]));
+    feature.neutral.push_back(ProjectOntoFacePlane(neutral_in_face_[m]));
+    feature.side_of.push_back(side);
+    // Not tracked through every frame of the history: just found again.
+    doubtful =
+        doubtful || !std::all_of(history_.begin(), history_.end(), [&](const GoodFrame& good) {
+          return good.displacement_in_face[m].has_value();
+        });
+    if (doubtful) feature.doubtful.push_back(m);
+  };
+  const auto report_missing = [&](const FeaturePoints& feature, std::span<const int> markers_of,
+                                  bool* recovered) {
+    for (const int m : feature.doubtful) {
       point_of_marker[m] = -1;
       states[m] = TrackedMarkerState::kMissing;
     }
-    // An eye recovery all of whose markers were reported missing again did not serve.
-    result.eye_recovered[e] =
-        result.eye_recovered[e] &&
-        std::any_of(std::begin(eye_markers), std::end(eye_markers),
-                    [&](int m) { return states[m] == TrackedMarkerState::kRecovered; });
+    *recovered = *recovered && std::any_of(markers_of.begin(), markers_of.end(), [&](int m) {
+      return states[m] == TrackedMarkerState::kRecovered;
+    });
+  };
+  if (mouth_) {
+    FeaturePoints mouth;
+    for (int v = 0; v < 6; ++v) {
+      // The hexagon's A, B on one lip, C a corner, D, E on the other lip, F a corner.
+      add_point(mouth, (*mouth_)[v], v < 2 ? 1 : (v == 3 || v == 4) ? -1 : 0, false);
+    }
+    if (!MouthKeepsItsWinding(mouth.now, mouth.neutral, mouth.side_of,
+                              options_.recovery.mouth_winding)) {
+      report_missing(mouth, *mouth_, &result.mouth_recovered);
+    }
+  }
+  for (int e = 0; e < 2; ++e) {
+    if (!eyes_[e]) continue;
+    const EyeMarkers& eye = *eyes_[e];
+    // The canthi above the lower lid, which is the one to doubt.
+    FeaturePoints lids;
+    add_point(lids, eye.inner_canthus, 1, false);
+    add_point(lids, eye.outer_canthus, 1, false);
+    add_point(lids, eye.lower_lid, -1, true);
+    if (!KeepsOrderUpAndDown(lids.now, lids.neutral, lids.side_of,
+                             options_.recovery.min_lid_gap_share)) {
+      const int eye_markers[] = {eye.inner_canthus, eye.outer_canthus, eye.upper_lid,
+                                 eye.lower_lid};
+      report_missing(lids, eye_markers, &result.eye_recovered[e]);
+    }
   }
 
   result.rig_from_face = rig_from_face;
